@@ -8,6 +8,7 @@ import { createPlot } from './plot.js';
 import { installFileInput } from './drop.js';
 import { filledName, sameFormat, saveBytes, zipFiles } from './download.js';
 import { renderReport, renderEvaluation, renderOptions, readOptions } from './panels.js';
+import { createLesson, sampleToExplain } from './lesson/lesson.js';
 
 const $ = (id) => document.getElementById(id);
 const css = getComputedStyle(document.documentElement);
@@ -511,23 +512,39 @@ async function runEvaluate() {
 $('evaluate-button').addEventListener('click', runEvaluate);
 
 // --- demo ------------------------------------------------------------------------------------------------------
-$('demo-button').addEventListener('click', async () => {
+// The demo trial's bytes: inlined in the offline file, fetched beside the served page; null when not built.
+async function demoFile() {
   const embedded = document.getElementById('gapfill-demo');
-  let bytes = null;
-  if (embedded) bytes = base64ToBytes(embedded.textContent);
-  else if (config.demo) {
-    try {
-      const r = await fetch(config.demo);
-      if (r.ok) bytes = new Uint8Array(await r.arrayBuffer());
-    } catch { /* reported below */ }
-  }
-  if (!bytes) {
+  if (embedded) return { name: config.demoName || 'demo-walker.c3d', bytes: base64ToBytes(embedded.textContent) };
+  if (!config.demo) return null;
+  try {
+    const r = await fetch(config.demo);
+    return r.ok ? { name: config.demoName || 'demo-walker.c3d', bytes: new Uint8Array(await r.arrayBuffer()) } : null;
+  } catch { return null; }
+}
+$('demo-button').addEventListener('click', async () => {
+  const demo = await demoFile();
+  if (!demo) {
     messages.warning('The demo trial is not built.', 'tools/build-web makes it with gapfill-synth when that tool is built.', '');
     return;
   }
-  addFiles([new File([bytes], config.demoName || 'demo-walker.c3d')]);
+  addFiles([new File([demo.bytes], demo.name)]);
 });
 if (!config.demo && !document.getElementById('gapfill-demo')) $('demo-button').title = 'The demo trial is not built in this copy of the page.';
+
+// --- lesson (web/lesson/): why the filler put a sample where it did, with its own engine worker -------------
+const lesson = createLesson({ createWorker: createEngineWorker, demo: demoFile });
+$('lesson-button').addEventListener('click', () => { stop(); lesson.openDemo(); });
+$('explain-button').addEventListener('click', () => {
+  const sample = sampleToExplain(states, state.frames, state.markers, state.selected, state.frame);
+  if (!sample || !bridge.lastLoad) {
+    messages.info('Nothing to explain here:', 'select a marker with a gap (in the gap overview or the 3D view) first.');
+    return;
+  }
+  stop();
+  lesson.openTrial({ name: state.summary.name, bytes: bridge.lastLoad.bytes, ...sample, options: fillOptions() });
+});
+if (location.hash === '#lesson') lesson.openDemo();
 
 // --- buttons ---------------------------------------------------------------------------------------------------
 function refreshButtons() {
@@ -542,6 +559,7 @@ function refreshButtons() {
   $('batch-fill').disabled = !(state.engine === 'ready' && idle && state.files.length > 0);
   $('download-zip').disabled = !(idle && state.files.some((f) => f.result));
   $('cancel-button').disabled = !['fill', 'evaluate', 'batch'].includes(state.busy);
+  $('explain-button').disabled = !(engine && idle && state.loadedGapCount > 0);
 }
 refreshButtons();
 

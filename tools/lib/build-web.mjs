@@ -2,7 +2,8 @@
 // Assembles the page into build/web/:
 //   index.html + ES modules + styles (import map to vendor/three), worker.js + protocol.js + the engine module
 //   (from wasm/ and build/wasm/), demo.c3d (made by gapfill-synth when it is built), sw.js (cache-first service
-//   worker for the served site), and gapfill-offline.html: one self-contained file (page, three.js, worker and
+//   worker for the served site), lesson.html (the guided lesson of web/lesson/ as a page of its own; its modules
+//   go to lesson/), and gapfill-offline.html: one self-contained file (page, three.js, worker and
 //   WebAssembly inlined; the worker starts from a Blob URL) that works when opened from file://.
 // Each page carries a Content-Security-Policy that forbids connections beyond its own origin (served) or any
 // connection at all (offline); the inline scripts are allowed by their SHA-256 hashes only.
@@ -36,6 +37,8 @@ fs.mkdirSync(out, { recursive: true });
 
 // --- the page's own modules and styles ---------------------------------------------------------------------------
 const pageFiles = fs.readdirSync(web).filter((f) => /\.(js|css)$/.test(f) && f !== 'sw.js');
+// The lesson's modules and styles (web/lesson/), imported by main.js and by lesson.html's entry lesson/page.js.
+pageFiles.push(...fs.readdirSync(path.join(web, 'lesson')).filter((f) => /\.(js|css)$/.test(f)).map((f) => `lesson/${f}`));
 for (const f of pageFiles) copy(path.join(web, f), path.join(out, f));
 
 // --- three.js (two files since r187: three.module.js imports ./three.core.js), OrbitControls, fflate -------------
@@ -114,6 +117,11 @@ const served = template
   .replace('<!--IMPORTMAP-->', importMapTag)
   .replace('<!--APP-->', `${configScript({ demo, serviceWorker: 'sw.js' })}\n<script type="module" src="main.js"></script>`);
 fs.writeFileSync(path.join(out, 'index.html'), served);
+// The lesson as a page of its own, under the same policy; it starts on the demo trial.
+fs.writeFileSync(path.join(out, 'lesson.html'), read(path.join(web, 'lesson/lesson.html'))
+  .replace('%CSP%', servedCsp)
+  .replace('<!--IMPORTMAP-->', importMapTag)
+  .replace('<!--APP-->', `${configScript({ demo })}\n<script type="module" src="lesson/page.js"></script>`));
 
 // --- offline single file -----------------------------------------------------------------------------------------
 const { build } = await import('vite');
@@ -141,7 +149,8 @@ const workerB64 = engine.length && fs.existsSync(singleWorker) ? fs.readFileSync
 // linked with -sDYNAMIC_EXECUTION=0; only then may the policy leave out 'unsafe-eval'.
 const workerEvals = workerB64 !== '' && /new Function\(/.test(Buffer.from(workerB64, 'base64').toString('utf8'));
 if (workerEvals) log("offline: the engine's worker uses new Function (link it with -sDYNAMIC_EXECUTION=0): policy allows 'unsafe-eval'");
-const css = read(path.join(web, 'styles.css'));
+// The page's styles and the lesson's, as one inline style block (allowed by its hash).
+const css = `${read(path.join(web, 'styles.css'))}\n${read(path.join(web, 'lesson/lesson.css'))}`;
 const offlineCsp = [
   "default-src 'none'",
   `script-src ${sha256(appJs)} blob: 'wasm-unsafe-eval'${workerEvals ? " 'unsafe-eval'" : ''}`,
@@ -160,6 +169,7 @@ const offline = template
   .replace('%CSP%', offlineCsp)
   .replace('<!--IMPORTMAP-->', '')
   .replace('<link rel="stylesheet" href="styles.css">', () => `<style>${css}</style>`)
+  .replace('<link rel="stylesheet" href="lesson/lesson.css">\n', '')
   .replace('<!--APP-->', () => blocks.join('\n'));
 fs.writeFileSync(path.join(out, 'gapfill-offline.html'), offline);
 log(`offline: gapfill-offline.html ${(offline.length / 1e6).toFixed(2)} MB${workerB64 ? '' : ' (without the engine: not built)'}`);
