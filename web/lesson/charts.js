@@ -22,7 +22,20 @@ export function lineChart(canvas, { x0 = 0, series, shade = [], mark = null, yLa
   const [w, h] = box(canvas);
   const ctx = prepareCanvas(canvas, w, h);
   ctx.font = FONT;
-  const L = 54, R = 10, T = legend ? 22 : 8, B = 30;
+  const L = 64, R = 10, B = 30;
+  // The legend wraps onto as many lines as it needs.
+  const legendLines = [];
+  if (legend) {
+    let line = [], x = L;
+    for (const s of series.filter((q) => q.name)) {
+      const wd = 26 + ctx.measureText(s.name).width;
+      if (line.length && x + wd > w - R) { legendLines.push(line); line = []; x = L; }
+      line.push([s, x]);
+      x += wd;
+    }
+    if (line.length) legendLines.push(line);
+  }
+  const T = 8 + 15 * legendLines.length;
   const n = Math.max(1, ...series.map((s) => s.values.length));
   let lo = Infinity, hi = -Infinity;
   for (const s of series) for (const v of s.values) if (Number.isFinite(v)) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
@@ -41,14 +54,17 @@ export function lineChart(canvas, { x0 = 0, series, shade = [], mark = null, yLa
   ctx.strokeStyle = GRID;
   ctx.fillStyle = MUTED;
   const yStep = niceStepReal((hi - lo) / 4);
+  const decimals = Math.max(0, -Math.floor(Math.log10(yStep) + 1e-9));
+  ctx.textAlign = 'right';
   for (let v = Math.ceil(lo / yStep) * yStep; v <= hi; v += yStep) {
     ctx.beginPath(); ctx.moveTo(L, yOf(v)); ctx.lineTo(w - R, yOf(v)); ctx.stroke();
-    ctx.fillText(fmt(v), 4, yOf(v) + 4);
+    ctx.fillText((Math.abs(v) < yStep / 1e6 ? 0 : v).toFixed(decimals), L - 5, yOf(v) + 4);
   }
+  ctx.textAlign = 'left';
   const xStep = niceStep(n / 6);
   for (let i = Math.ceil(x0 / xStep) * xStep - x0; i < n; i += xStep) ctx.fillText(String(i + x0), xOf(i) - 10, h - B + 14);
   ctx.fillText(xLabel, w - R - ctx.measureText(xLabel).width, h - 3);
-  ctx.save(); ctx.translate(12, T + (h - T - B) / 2); ctx.rotate(-Math.PI / 2); ctx.textAlign = 'center';
+  ctx.save(); ctx.translate(11, T + (h - T - B) / 2); ctx.rotate(-Math.PI / 2); ctx.textAlign = 'center';
   ctx.fillText(yLabel, 0, 0); ctx.restore();
   ctx.strokeStyle = '#c3cad3';
   ctx.strokeRect(L + 0.5, T + 0.5, w - L - R - 1, h - T - B - 1);
@@ -73,16 +89,14 @@ export function lineChart(canvas, { x0 = 0, series, shade = [], mark = null, yLa
     ctx.strokeStyle = INK;
     ctx.beginPath(); ctx.moveTo(xOf(mark - x0), T); ctx.lineTo(xOf(mark - x0), h - B); ctx.stroke();
   }
-  if (legend) {
-    let x = L;
-    for (const s of series.filter((q) => q.name)) {
+  legendLines.forEach((line, k) => {
+    for (const [s, x] of line) {
       ctx.fillStyle = s.colour;
-      ctx.fillRect(x, 7, 14, 4);
+      ctx.fillRect(x, 7 + 15 * k, 14, 4);
       ctx.fillStyle = INK;
-      ctx.fillText(s.name, x + 18, 13);
-      x += 26 + ctx.measureText(s.name).width;
+      ctx.fillText(s.name, x + 18, 13 + 15 * k);
     }
-  }
+  });
   return { series: drawn };
 }
 
@@ -110,7 +124,7 @@ export function normalCurves(canvas, items, units = 'mm') {
   const [w, h] = box(canvas);
   const ctx = prepareCanvas(canvas, w, h);
   ctx.font = FONT;
-  const cols = Math.min(3, Math.max(1, items.length)), rows = Math.max(1, Math.ceil(items.length / cols));
+  const cols = Math.min(2, Math.max(1, items.length)), rows = Math.max(1, Math.ceil(items.length / cols));
   const pw = w / cols, ph = h / rows;
   items.forEach((it, k) => {
     const ox = (k % cols) * pw, oy = Math.floor(k / cols) * ph;
@@ -148,9 +162,12 @@ export function normalCurves(canvas, items, units = 'mm') {
     ctx.beginPath(); ctx.moveTo(xOf(Math.max(-zMax, Math.min(zMax, z))), T - 4); ctx.lineTo(xOf(Math.max(-zMax, Math.min(zMax, z))), B); ctx.stroke();
     ctx.lineWidth = 1;
     ctx.fillStyle = INK;
-    ctx.fillText(`${it.name}: μ ${fmt(it.mean)} ± ${fmt(it.sd)} ${units}`, L, oy + 14);
+    ctx.font = `600 ${FONT}`;
+    ctx.fillText(it.name, L, oy + 14);
+    ctx.font = FONT;
+    ctx.fillText(`  μ ${fmt(it.mean)} ± ${fmt(it.sd)} ${units}`, L + ctx.measureText(it.name).width, oy + 14);
     ctx.fillStyle = MUTED;
-    ctx.fillText(`d ${fmt(it.distance)}, z ${z.toFixed(2)}, P ${probability.toFixed(3)}`, L, oy + 28);
+    ctx.fillText(`d ${fmt(it.distance)} · z ${z.toFixed(2)} · P ${probability.toFixed(3)}`, L, oy + 28);
   });
   return { curves: items.length };
 }

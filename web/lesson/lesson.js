@@ -11,7 +11,7 @@ import { WorkerBridge } from '../bridge.js';
 import { guessUpAxis, UNIT_TO_M } from '../viewer.js';
 import { createLessonScene } from './scene.js';
 import { lineChart, normalCurves, barChart, principle1 } from './charts.js';
-import { STEP_TITLES, stepText } from './steps.js';
+import { STEP_TITLES, STEP_SHORT, stepText } from './steps.js';
 
 const PALETTE = ['#4cc9f0', '#f72585', '#b5e48c', '#ffd166', '#c77dff', '#06d6a0', '#ff8c42', '#8ecae6', '#e9c46a', '#a8dadc'];
 const C = { estimate: '#ff8c1a', truth: '#2ecc71', ukf: '#22d3ee', path: '#f5f7fa', resolved: '#ff4fd8', donor: '#ffd23f',
@@ -32,6 +32,8 @@ const dist = (a, b) => norm(sub(a, b));
 const mix = (a, b, w) => [a[0] * (1 - w) + b[0] * w, a[1] * (1 - w) + b[1] * w, a[2] * (1 - w) + b[2] * w];
 // A fresh ArrayBuffer copy of bytes (the bridge transfers what it sends).
 const bufferOf = (b) => (b instanceof ArrayBuffer ? b.slice(0) : b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength));
+// The point `length` from a towards b.
+const towards = (a, b, length) => { const v = sub(b, a), n = norm(v) || 1; return a.map((x, k) => x + (v[k] / n) * length); };
 const principlesKey = (p) => `${p.p1 ? '1' : ''}${p.p2 ? '2' : ''}${p.p3 ? '3' : ''}`;
 
 // The sample to explain for marker `m` near `frame`: that frame when the marker is missing or filled there
@@ -65,14 +67,16 @@ export function createLesson({ createWorker, demo, host = document.body, standal
   const frameText = el('span', { className: 'lesson-frame-text' });
   const demoButton = el('button', { type: 'button', textContent: 'Demo trial', title: 'Start the lesson on the demo trial (a stretch knocked out, so the truth is known)' });
   const closeButton = el('button', { type: 'button', className: 'lesson-close', textContent: standalone ? 'Open the full tool' : 'Close lesson' });
-  const top = el('header', { className: 'lesson-top' }, title, sampleLine, el('span', { className: 'spacer' }),
-    el('label', {}, 'Frame ', frameInput, frameText), direction, demoButton, closeButton);
+  const top = el('header', { className: 'lesson-top' }, title, sampleLine,
+    el('label', {}, 'Frame ', frameInput, frameText), direction, standalone ? null : demoButton, closeButton);
   const viewBox = el('div', { className: 'lesson-view' });
+  const viewButton = el('button', { type: 'button', className: 'small lesson-zoom' });
+  const closeUp = {};        // step → true/false when the user chose; else the step's default
   const legend = el('div', { className: 'lesson-legend' });
   const status = el('div', { className: 'lesson-status', role: 'status' });
   const stepNav = el('nav', { className: 'lesson-steps' });
   const stepButtons = STEP_TITLES.map((t, k) => {
-    const b = el('button', { type: 'button', textContent: `${k + 1}. ${t}` });
+    const b = el('button', { type: 'button', textContent: `${k + 1}. ${STEP_SHORT[k]}`, title: t });
     b.dataset.step = String(k + 1);
     b.addEventListener('click', () => go(k + 1));
     stepNav.append(b);
@@ -96,7 +100,7 @@ export function createLesson({ createWorker, demo, host = document.body, standal
   next.addEventListener('click', () => go(state.step + 1));
   const side = el('aside', { className: 'lesson-side' }, stepNav, textBox, facts, controls, chartBox,
     el('div', { className: 'lesson-nav' }, back, el('span', { className: 'spacer' }), next));
-  root.append(top, el('div', { className: 'lesson-body' }, el('section', { className: 'lesson-stage' }, viewBox, legend, status), side));
+  root.append(top, el('div', { className: 'lesson-body' }, el('section', { className: 'lesson-stage' }, viewBox, viewButton, legend, status), side));
   host.append(root);
 
   let scene = null;
@@ -113,7 +117,7 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     open: false, mode: null,            // 'demo' | 'trial'
     status: 'idle',                     // 'idle' | 'loading' | 'ready' | 'error'
     busy: false, error: null, message: '',
-    step: 1, direction: 'forward',
+    step: 1, direction: 'forward', view: 'body',   // view: 'body' | 'close-up' (millimetres around the estimate)
     marker: -1, label: '', frame: -1, gap: null,
     principles: { p1: true, p2: true, p3: true },
     estimate: null, truth: null, errorMm: null, errorText: '',
@@ -161,6 +165,7 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     if (onClose) onClose();
   }
   closeButton.addEventListener('click', close);
+  viewButton.addEventListener('click', () => { closeUp[state.step] = state.view !== 'close-up'; render(); });
   demoButton.addEventListener('click', () => openDemo());
   root.addEventListener('keydown', (e) => {
     if (e.target.tagName === 'INPUT' || e.target.tagName === 'SELECT') return;
@@ -364,6 +369,28 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     const elements = {};
     const count = (k, n = 1) => { elements[k] = (elements[k] || 0) + n; };
     if (sc) sc.clear();
+    const shownEstimate = step === 1 || step === 6 || !d ? r.estimate : d.estimate;
+    // The view is framed on the estimate, wide enough for what this step is about.
+    // Close-up (steps 2 and 4 can switch; 4 and 5 start close): millimetres around the estimate, where the
+    // shells, the projections and the solver's steps can be told apart; else the body.
+    const close = step === 5 || ((step === 2 || step === 4) && (closeUp[step] ?? step === 4));
+    state.view = close ? 'close-up' : 'body';
+    viewButton.hidden = !(step === 2 || step === 4) || !d;
+    viewButton.textContent = close ? 'Show the whole body' : 'Close-up on the estimate';
+    const interest = [];
+    if (step === 1) for (const a of r.auxiliary) interest.push(pos(a.marker, r.frame));
+    if ((step === 2 || step === 4) && d && !close) for (const j of d.reconstruction) interest.push(j.position);
+    if (step === 2 && d && close) for (const j of d.reconstruction) interest.push(d.estimate.map((v) => v + 4 * Math.max(j.sd, Math.abs(j.distance - j.mean))));
+    if (step === 4 && d && close) for (const j of d.reconstruction) interest.push(d.estimate.map((v, k) => v + 4 * (j.projection[k] - v)));
+    if (step === 3 && d && d.donor) {
+      const hp = (d.reconstruction.find((j) => j.marker === d.donor.marker) || {}).position || pos(d.donor.marker, r.frame);
+      interest.push(hp, d.donor.predicted, hp && hp.map((v, k) => v + d.donor.velocity[k] * 0.1));
+    }
+    if (step === 5 && d) interest.push(d.ukf, ...d.iterates, r.truth, state.resolved && state.resolved[state.direction]);
+    if (step === 6) interest.push(...r.fusion.forward, ...r.fusion.backward, ...r.fusion.fused);
+    const minRadius = (close ? 8 : step === 6 ? 40 : 150) / mmPerUnit();
+    const radius = Math.max(minRadius, 1.2 * Math.max(0, ...interest.filter(Boolean).map((p) => dist(p, shownEstimate))));
+    sc?.scaleTo(radius);
     const legendItems = [];
     const addLegend = (colour, text) => legendItems.push([colour, text]);
 
@@ -373,7 +400,6 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     sc?.markers('markers', present, C.markers);
     count('markers', present.length);
     addLegend(C.markers, 'markers seen at this frame');
-    const shownEstimate = step === 1 || step === 6 || !d ? r.estimate : d.estimate;
     sc?.point('estimate', shownEstimate, C.estimate, 11);
     sc?.label(step === 1 || step === 6 || !d ? `${r.label} (filled)` : `${r.label} (${state.direction} estimate)`, shownEstimate, C.estimate);
     count('estimate');
@@ -384,8 +410,6 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     const canvas = (cls = '') => { const c = el('canvas'); chartBox.append(el('div', { className: `lesson-chart ${cls}` }, c)); return c; };
     controls.hidden = step !== 5;
     const F = {}; // facts shown in the side panel
-    let radius = 300 / mmPerUnit();   // 30 cm around the estimate, at least
-    const widen = (p) => { if (p) radius = Math.max(radius, dist(p, shownEstimate) * 1.15); };
 
     if (step === 1) {
       const sds = r.auxiliary.map((a) => a.sd).filter((s) => s > 0);
@@ -403,7 +427,6 @@ export function createLesson({ createWorker, demo, host = document.body, standal
           sc?.point('auxMarker', p, colour, 9);
           sc?.label(a.label, p, colour);
           count('auxLine');
-          widen(p);
         }
         const measured = [], filled = [];
         for (let f = lo; f <= hi; f++) {
@@ -427,17 +450,17 @@ export function createLesson({ createWorker, demo, host = document.body, standal
       const items = [];
       for (const j of d.reconstruction) {
         const colour = colourOf(j.marker);
-        sc?.shell('shell', j.position, Math.max(0, j.mean - j.sd), colour, { opacity: 0.10 });
-        sc?.shell('shell', j.position, j.mean + j.sd, colour, { opacity: 0.07 });
+        const near = { towards: d.estimate, cap: radius };
+        sc?.shell('shell', j.position, Math.max(0, j.mean - j.sd), colour, { opacity: 0.16, ...near });
+        sc?.shell('shell', j.position, j.mean + j.sd, colour, { opacity: 0.10, ...near });
         count('shell', 2);
         sc?.point('reconstruction', j.position, colour, 9);
         sc?.rod('distance', d.estimate, j.position, colour, 1);
-        sc?.label(j.label, j.position, colour);
-        widen(j.position);
+        sc?.label(j.label, close ? towards(d.estimate, j.position, 0.7 * radius) : j.position, colour);
         items.push({ name: j.label, colour, mean: j.mean, sd: j.sd, distance: j.distance });
       }
       addLegend(PALETTE[1], 'shells: μ − σ and μ + σ of each distance');
-      charts.normal = normalCurves(canvas('tall'), items, u()).curves;
+      charts.normal = normalCurves(canvas('curves'), items, u()).curves;
       count('normalCurve', charts.normal);
       const ps = items.map((it) => principle1(it.distance, it.mean, it.sd).probability);
       F['R_i(f)'] = d.reconstruction.map((j) => j.label).join(', ');
@@ -454,7 +477,6 @@ export function createLesson({ createWorker, demo, host = document.body, standal
           sc?.arrow('donorArrow', hp, h.velocity.map((v) => v * vScale), C.donor);
           sc?.label(`donor ${h.label}`, hp, C.donor);
           count('donor'); count('donorArrow');
-          widen(hp);
         }
         // Where this pass had the marker one frame before (measured, or its own estimate in the gap).
         const dirSign = state.direction === 'forward' ? -1 : 1;
@@ -501,13 +523,13 @@ export function createLesson({ createWorker, demo, host = document.body, standal
       const bars = [];
       for (const j of d.reconstruction) {
         const colour = colourOf(j.marker);
-        sc?.shell('sphere', j.position, j.mean, colour, { opacity: 0.06, wire: true });
+        sc?.shell('sphere', j.position, j.mean, colour, { opacity: close ? 0.16 : 0.10, wire: !close, towards: d.estimate, cap: radius });
         sc?.point('reconstruction', j.position, colour, 9);
         sc?.point('projection', j.projection, colour, 6);
         sc?.rod('projectionLine', d.estimate, j.projection, colour, 0.8);
-        sc?.label(j.label, j.position, colour);
+        if (close) sc?.rod('direction', d.estimate, j.position, colour, 0.5, { opacity: 0.5 });
+        sc?.label(j.label, close ? towards(d.estimate, j.position, 0.7 * radius) : j.position, colour);
         count('sphere'); count('projection');
-        widen(j.position);
         bars.push({ name: j.label, colour, value: dist(d.estimate, j.projection) * mmPerUnit() });
       }
       addLegend(PALETTE[0], 'spheres of radius μ around each marker; small points: the projections p_sij');
@@ -516,18 +538,16 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     }
     if (step === 5 && d) {
       sc?.point('ukf', d.ukf, C.ukf, 9);
-      sc?.label('UKF guess', d.ukf, C.ukf);
+      sc?.label('UKF guess', d.ukf, C.ukf, -16);
       count('ukf');
       const path = d.iterates.length ? [...d.iterates, d.estimate] : [d.ukf, d.estimate];
-      sc?.polyline('iterates', path, C.path);
+      sc?.polyline('iterates', path, C.path, { radiusMm: 1.2 });
       for (const p of d.iterates) sc?.point('iterate', p, C.path, 3);
       count('iterates', d.iterates.length);
-      widen(d.ukf);
       if (r.truth) {
         sc?.point('truth', r.truth, C.truth, 9);
-        sc?.label('truth', r.truth, C.truth);
+        sc?.label('truth', r.truth, C.truth, 16);
         count('truth');
-        widen(r.truth);
       }
       const key = state.resolved.key;
       const mine = state.resolved[state.direction];
@@ -535,7 +555,6 @@ export function createLesson({ createWorker, demo, host = document.body, standal
         sc?.point('resolved', mine, C.resolved, 9);
         sc?.label(`principles ${key.split('').join('+') || 'none'}`, mine, C.resolved);
         count('resolved');
-        widen(mine);
       }
       for (const p of ['p1', 'p2', 'p3']) toggles[p].checked = state.principles[p];
       addLegend(C.ukf, 'UKF guess');
@@ -565,11 +584,10 @@ export function createLesson({ createWorker, demo, host = document.body, standal
       count('fusedPath', r.fusion.fused.length);
       addLegend(C.estimate, 'fused (written into the trial)');
       const truthPath = trial.truthPoints ? r.fusion.frames.map((f) => pos(r.marker, f, trial.truthPoints)).filter(Boolean) : [];
-      if (truthPath.length) { sc?.polyline('truthPath', truthPath, C.truth, { dashed: true }); count('truthPath', truthPath.length); addLegend(C.truth, 'truth'); }
+      if (truthPath.length) { sc?.polyline('truthPath', truthPath, C.truth, { opacity: 0.55, radiusMm: 3 }); count('truthPath', truthPath.length); addLegend(C.truth, 'truth (translucent)'); }
       const k = r.fusion.frames.indexOf(r.frame);
-      if (r.forward) { sc?.point('forwardEstimate', r.forward.estimate, C.forward, 8); sc?.label('forward', r.forward.estimate, C.forward); }
-      if (r.backward) { sc?.point('backwardEstimate', r.backward.estimate, C.backward, 8); sc?.label('backward', r.backward.estimate, C.backward); }
-      for (const p of [...fwd, ...bwd, ...r.fusion.fused]) widen(p);
+      if (r.forward) { sc?.point('forwardEstimate', r.forward.estimate, C.forward, 8); sc?.label('forward', r.forward.estimate, C.forward, -20); }
+      if (r.backward) { sc?.point('backwardEstimate', r.backward.estimate, C.backward, 8); sc?.label('backward', r.backward.estimate, C.backward, 20); }
       const w = r.fusion.weightBackward;
       charts.weights = lineChart(canvas(), { x0: r.fusion.frames[0], mark: r.frame, yLabel: 'weight', yRange: [0, 1],
         series: [{ name: 'backward w', colour: C.backward, values: w, width: 2 }, { name: 'forward 1 − w', colour: C.forward, values: w.map((x) => 1 - x), width: 2 }] }).series;
@@ -600,7 +618,9 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     state.text = { title: t.title, refs: t.refs };
     textBox.replaceChildren(el('h2', {}, `${step}. ${t.title} `, el('span', { className: 'refs', textContent: t.refs })), ...t.paragraphs.map((p) => el('p', { textContent: p })));
     facts.replaceChildren(...Object.entries(F).flatMap(([k, v]) => [el('dt', { textContent: k }), el('dd', { textContent: v })]));
+    legendItems.push([null, `view about ${Math.round(2.4 * radius * mmPerUnit())} mm across · drag: orbit · wheel: zoom`]);
     legend.replaceChildren(...legendItems.map(([c, txt]) => {
+      if (!c) return el('span', { className: 'muted' }, txt);
       const dot = el('i');
       dot.style.background = c;   // through CSSOM: the policy allows no inline style attributes
       return el('span', {}, dot, txt);

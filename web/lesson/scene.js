@@ -66,7 +66,7 @@ export function createLessonScene(container) {
       tmp.copy(l.at).applyMatrix4(dataGroup.matrixWorld).project(camera);
       const hidden = tmp.z > 1 || Math.abs(tmp.x) > 1.05 || Math.abs(tmp.y) > 1.05;
       l.el.hidden = hidden;
-      if (!hidden) l.el.style.transform = `translate(${((tmp.x + 1) / 2) * w + 8}px, ${((1 - tmp.y) / 2) * h - 8}px)`;
+      if (!hidden) l.el.style.transform = `translate(${((tmp.x + 1) / 2) * w + 8}px, ${((1 - tmp.y) / 2) * h - 8 + l.dy}px)`;
     }
   }
 
@@ -87,17 +87,19 @@ export function createLessonScene(container) {
   }
 
   // A text label next to a point (trial units), in the HTML layer over the canvas.
-  function label(text, at, colour) {
+  function label(text, at, colour, dy = 0) {
     const el = document.createElement('div');
     el.className = 'lesson-label';
     el.textContent = text;
     if (colour) el.style.borderColor = colour;
     labels.append(el);
-    labelled.push({ el, at: V(at) });
+    labelled.push({ el, at: V(at), dy });
   }
 
-  // Sizes below are in mm and converted to the trial's units (the group's scale makes them metres).
-  const mm = (x) => x * 0.001 / scale;
+  // Point and rod sizes are given in "size units": 1 is 1/400 of the radius the view is framed to (scaleTo), so
+  // they read the same whether the view spans a body (metres) or a solver's path (millimetres).
+  let sizeUnit = 1;
+  const mm = (x) => x * sizeUnit;
 
   function point(kind, p, colour, radiusMm = 9, { opacity = 1 } = {}) {
     const mat = new THREE.MeshStandardMaterial({ color: colour, roughness: 0.45, transparent: opacity < 1, opacity });
@@ -128,24 +130,35 @@ export function createLessonScene(container) {
     return add(kind, mesh);
   }
 
-  function polyline(kind, pts, colour, { dashed = false } = {}) {
-    const g = new THREE.BufferGeometry().setFromPoints(pts.map(V));
-    const mat = dashed ? new THREE.LineDashedMaterial({ color: colour, dashSize: mm(8), gapSize: mm(6) }) : new THREE.LineBasicMaterial({ color: colour });
-    const line = new THREE.Line(g, mat);
-    if (dashed) line.computeLineDistances();
-    line.frustumCulled = false;
-    return add(kind, line);
+  // A path through pts as a tube of radiusMm size units (lines would be one pixel wide); translucent when
+  // opacity < 1.
+  function polyline(kind, pts, colour, { radiusMm = 1.6, opacity = 1 } = {}) {
+    const vs = pts.map(V);
+    if (vs.length < 2) return null;
+    const curve = new THREE.CatmullRomCurve3(vs, false, 'centripetal');
+    const g = new THREE.TubeGeometry(curve, Math.min(400, vs.length * 4), mm(radiusMm), 8, false);
+    const mesh = new THREE.Mesh(g, new THREE.MeshStandardMaterial({ color: colour, roughness: 0.5, transparent: opacity < 1, opacity, depthWrite: opacity >= 1 }));
+    mesh.frustumCulled = false;
+    return add(kind, mesh);
   }
 
   // A translucent sphere of `radius` (trial units) around `centre`; `wire` adds a faint wireframe so its curvature
-  // reads on screen.
-  function shell(kind, centre, radius, colour, { opacity = 0.12, wire = false } = {}) {
+  // reads on screen. With `towards` and `cap`, only the cap of the sphere facing `towards` is drawn, `cap` (trial
+  // units, along the surface) either side of that direction: around an estimate, whole spheres of half a metre
+  // would hide everything else.
+  function shell(kind, centre, radius, colour, { opacity = 0.12, wire = false, towards = null, cap = Infinity } = {}) {
     const group = new THREE.Group();
-    const g = new THREE.SphereGeometry(Math.max(radius, 1e-9), 48, 32);
-    group.add(new THREE.Mesh(g, new THREE.MeshStandardMaterial({ color: colour, transparent: true, opacity, depthWrite: false, side: THREE.DoubleSide })));
-    if (wire) group.add(new THREE.LineSegments(new THREE.WireframeGeometry(new THREE.SphereGeometry(radius, 24, 16)),
-      new THREE.LineBasicMaterial({ color: colour, transparent: true, opacity: 0.25 })));
+    const r = Math.max(radius, 1e-9);
+    const theta = Math.min(Math.PI, cap / r);
+    const geom = (w, h) => new THREE.SphereGeometry(r, w, h, 0, Math.PI * 2, 0, theta);
+    group.add(new THREE.Mesh(geom(48, 32), new THREE.MeshStandardMaterial({ color: colour, transparent: true, opacity, depthWrite: false, side: THREE.DoubleSide })));
+    if (wire) group.add(new THREE.LineSegments(new THREE.WireframeGeometry(geom(32, 12)),
+      new THREE.LineBasicMaterial({ color: colour, transparent: true, opacity: 0.3 })));
     group.position.copy(V(centre));
+    if (towards) {
+      const dir = V(towards).sub(V(centre));
+      if (dir.lengthSq() > 0) group.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), dir.normalize());
+    }
     return add(kind, group);
   }
 
@@ -165,7 +178,7 @@ export function createLessonScene(container) {
     dataGroup.rotation.set(upAxis === 'y' ? 0 : -Math.PI / 2, 0, 0);
     dataGroup.updateMatrixWorld(true);
     const c = V(centre).applyMatrix4(dataGroup.matrixWorld);
-    const r = Math.max(0.15, radius * scale);
+    const r = Math.max(0.002, radius * scale);
     controls.target.copy(c);
     camera.position.set(c.x + r * 1.9, c.y + r * 0.9, c.z + r * 2.4);
     camera.near = r / 100;
@@ -177,6 +190,7 @@ export function createLessonScene(container) {
 
   return {
     ok: true,
+    scaleTo(radius) { sizeUnit = radius / 400; },
     renderer,
     clear, point, markers, rod, polyline, shell, arrow, label, frame,
     render: requestRender,

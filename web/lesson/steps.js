@@ -11,6 +11,9 @@ export const STEP_TITLES = [
   'Both directions',
 ];
 
+// For the step buttons.
+export const STEP_SHORT = ['Auxiliaries', 'Distances', 'Partner', 'Spheres', 'Answer', 'Directions'];
+
 export function stepText(step, f) {
   switch (step) {
     case 1: return {
@@ -61,7 +64,7 @@ export function stepText(step, f) {
       paragraphs: [
         'The filler runs through the trial twice: forwards (blue) from the frames before the gap, and backwards (red) from the frames after it. Each pass is surest where it enters the gap and less sure the further in it gets.',
         'The two estimates are blended with sigmoid weights: near the start of the gap the forward estimate counts most, near the end the backward one. The orange path is the blend that is written into the trial.',
-        `At frame ${f.frame} the backward estimate has weight ${f.weight}, the forward one ${f.weightForward}.${f.truthKnown ? ' The green dashed path is the truth.' : ''}`,
+        `At frame ${f.frame} the backward estimate has weight ${f.weight}, the forward one ${f.weightForward}.${f.truthKnown ? ' The translucent green path is the truth.' : ''}`,
       ],
     };
     default: return { title: '', refs: '', paragraphs: [] };
