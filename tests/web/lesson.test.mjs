@@ -96,8 +96,9 @@ function checkStep(step, st, r) {
     assert.equal(e.subsetBar, 7, 'one bar per subset of principles');
   }
   if (step === 6) {
-    const n = r.gap.last - r.gap.first + 1;
-    assert.equal(e.fusedPath, n, 'the fused estimate over the whole gap');
+    assert.equal(r.fusion.frames.length, r.gap.last - r.gap.first + 1, 'the fusion covers the whole gap');
+    assert.equal(e.fusedPath, r.fusion.fused.filter(Boolean).length, 'the fused estimate over the whole gap');
+    assert.ok(e.fusedPath > 0);
     assert.equal((e.forwardPath || 0) + (e.backwardPath || 0), r.fusion.forward.filter(Boolean).length + r.fusion.backward.filter(Boolean).length);
     assert.equal(e.weightSeries, 2, 'the sigmoid weights w and 1 − w');
     if (r.truth) assert.equal(e.errorSeries, 3, 'the error of forward, backward and fused');
@@ -221,6 +222,11 @@ test('"Explain this fill" in the main view explains the selected gap of a loaded
   assert.equal(st.errorText, '');
   const r = await stepThrough(page, null);
   assert.equal(r.errorMm, null);
+  // While the lesson is open, ← and → step through it and leave the main view's frame alone.
+  await page.click('.lesson-text');
+  await page.keyboard.press('ArrowLeft');
+  assert.equal((await lessonState(page)).step, 5);
+  assert.equal(await page.evaluate(() => window.gapfill.state.frame), frame);
   await page.click('.lesson-steps button[data-step="5"]');
   await shot(page, 'lesson-step5-loaded-trial');
   // Another frame of the gap, through the lesson's own control.

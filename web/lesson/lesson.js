@@ -167,12 +167,16 @@ export function createLesson({ createWorker, demo, host = document.body, standal
   closeButton.addEventListener('click', close);
   viewButton.addEventListener('click', () => { closeUp[state.step] = state.view !== 'close-up'; render(); });
   demoButton.addEventListener('click', () => openDemo());
-  root.addEventListener('keydown', (e) => {
-    if (e.target.tagName === 'INPUT' || e.target.tagName === 'SELECT') return;
+  // While the lesson is open its keys are its own (captured before the main view's shortcuts see them): ←/→ step
+  // through the lesson, Esc closes it; keys typed into its controls act there.
+  window.addEventListener('keydown', (e) => {
+    if (!state.open) return;
+    e.stopPropagation();
+    if (e.target.tagName === 'INPUT' || e.target.tagName === 'SELECT' || e.ctrlKey || e.metaKey || e.altKey) return;
     if (e.key === 'ArrowRight') { e.preventDefault(); go(state.step + 1); }
     else if (e.key === 'ArrowLeft') { e.preventDefault(); go(state.step - 1); }
     else if (e.key === 'Escape' && !standalone) close();
-  });
+  }, true);
 
   function takeTrial(loadedOrKnocked, summary, truthPoints) {
     const s = summary;
@@ -308,6 +312,11 @@ export function createLesson({ createWorker, demo, host = document.body, standal
   const mmPerUnit = () => 1000 * (UNIT_TO_M[trial.units] ?? 0.001);
 
   async function setPrinciple(p, on) {
+    if (!on && Object.entries(state.principles).every(([k, v]) => k === p || !v)) {
+      toggles[p].checked = true;   // the worker solves with at least one principle
+      setStatus('ready', 'At least one principle must stay on.');
+      return;
+    }
     state.principles[p] = on;
     toggles[p].checked = on;
     if (!reply) return;
@@ -440,7 +449,7 @@ export function createLesson({ createWorker, demo, host = document.body, standal
       addLegend(PALETTE[0], 'lines: to the auxiliary markers (thicker = steadier distance)');
       charts.distances = lineChart(canvas('tall'), { x0: lo, series, shade: [{ from: r.gap.first, to: r.gap.last, colour: 'rgba(217,58,58,0.12)' }], mark: r.frame, yLabel: `d_ij − μ (${u()})` }).series;
       count('distanceSeries', charts.distances);
-      F['Auxiliary markers A_i'] = r.auxiliary.map((a) => `${a.label} (σ ${fmtMm(a.sd)})`).join(', ') || 'none';
+      F['Mean distances μ'] = r.auxiliary.map((a) => `${a.label} ${fmtMm(a.mean)}`).join(', ') || 'no auxiliary markers';
     }
 
     if (step >= 2 && step <= 5 && !d) {
@@ -463,7 +472,7 @@ export function createLesson({ createWorker, demo, host = document.body, standal
       charts.normal = normalCurves(canvas('curves'), items, u()).curves;
       count('normalCurve', charts.normal);
       const ps = items.map((it) => principle1(it.distance, it.mean, it.sd).probability);
-      F['R_i(f)'] = d.reconstruction.map((j) => j.label).join(', ');
+      F['R_i(f)'] = `${d.reconstruction.map((j) => j.label).join(', ')}${d.condition2 ? ' (condition 2: may include missing markers, §3.2.1)' : ''}`;
       F['Largest P (Eq. 5)'] = ps.length ? Math.max(...ps).toFixed(3) : '–';
     }
     if (step === 3 && d) {
@@ -490,13 +499,13 @@ export function createLesson({ createWorker, demo, host = document.body, standal
           count('markerArrow');
         }
         sc?.point('predicted', h.predicted, C.predicted, 9);
-        sc?.label('pp_i', h.predicted, C.predicted);
+        sc?.label('pp_i', h.predicted, C.predicted, 18);
         sc?.rod('dipp', d.estimate, h.predicted, C.predicted, 0.8);
         count('predicted');
         addLegend(C.donor, "donor's velocity");
         addLegend(C.predicted, 'the marker\'s velocity (Eq. 6) and pp_i (Eq. 7)');
         // The ratio ‖v_i‖/‖v_h‖ over the frames before the gap (both measured), with μ ± σ.
-        const lo = Math.max(1, r.gap.first - 4 * trial.rate), hi = Math.min(trial.frames - 1, r.gap.last + 4 * trial.rate);
+        const lo = Math.max(1, r.gap.first - Math.round(1.5 * trial.rate)), hi = Math.min(trial.frames - 1, r.gap.last + Math.round(1.5 * trial.rate));
         const ratio = [], band = [[], []];
         for (let f = lo; f <= hi; f++) {
           const a0 = pos(r.marker, f - 1), a1 = pos(r.marker, f), b0 = pos(h.marker, f - 1), b1 = pos(h.marker, f);
@@ -568,6 +577,8 @@ export function createLesson({ createWorker, demo, host = document.body, standal
       charts.subsets = barChart(canvas(), bars, { unit: ' mm', title: r.truth ? `error of this pass's estimate with each set of principles` : 'distance from the estimate with all principles' }).bars;
       count('subsetBar', charts.subsets);
       F['Solver iterations'] = String(Math.max(0, d.iterates.length - 1));
+      if (d.kalmanOnly) F.Note = 'no principle had a term here: the UKF prediction stands (§3.2.2)';
+      if (d.secondStart) F['Second start'] = d.secondStart === 'won' ? 'tried, and it won (docs/algorithm.md)' : 'tried, the first start stayed';
       F['Cost (½ Σ ρ)'] = `${d.cost.initial.toPrecision(3)} → ${d.cost.final.toPrecision(3)}`;
       F['UKF guess to estimate'] = fmtMm(dist(d.ukf, d.estimate));
       if (d.joint && d.joint.length) F['Solved together with'] = d.joint.map((j) => j.label).join(', ');
@@ -580,8 +591,9 @@ export function createLesson({ createWorker, demo, host = document.body, standal
       const fwd = r.fusion.forward.filter(Boolean), bwd = r.fusion.backward.filter(Boolean);
       if (fwd.length) { sc?.polyline('forwardPath', fwd, C.forward); count('forwardPath', fwd.length); addLegend(C.forward, 'forward pass'); }
       if (bwd.length) { sc?.polyline('backwardPath', bwd, C.backward); count('backwardPath', bwd.length); addLegend(C.backward, 'backward pass'); }
-      sc?.polyline('fusedPath', r.fusion.fused, C.estimate);
-      count('fusedPath', r.fusion.fused.length);
+      const fused = r.fusion.fused.filter(Boolean);   // null where neither pass estimated the frame
+      sc?.polyline('fusedPath', fused, C.estimate);
+      count('fusedPath', fused.length);
       addLegend(C.estimate, 'fused (written into the trial)');
       const truthPath = trial.truthPoints ? r.fusion.frames.map((f) => pos(r.marker, f, trial.truthPoints)).filter(Boolean) : [];
       if (truthPath.length) { sc?.polyline('truthPath', truthPath, C.truth, { opacity: 0.55, radiusMm: 3 }); count('truthPath', truthPath.length); addLegend(C.truth, 'truth (translucent)'); }

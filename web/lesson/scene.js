@@ -162,13 +162,23 @@ export function createLessonScene(container) {
     return add(kind, group);
   }
 
-  function arrow(kind, from, vector, colour) {
-    const v = V(vector);
+  // An arrow from `from` along `vector` (trial units): a rod and a cone, so it has a width on screen.
+  function arrow(kind, from, vector, colour, radiusMm = 2.2) {
+    const a = V(from), v = V(vector);
     const len = v.length();
-    const a = new THREE.ArrowHelper(len > 0 ? v.clone().normalize() : new THREE.Vector3(1, 0, 0), V(from), len, colour,
-      Math.min(len * 0.35, mm(40)), Math.min(len * 0.2, mm(22)));
-    a.line.material.linewidth = 2;
-    return add(kind, a);
+    const group = new THREE.Group();
+    if (len > 0) {
+      const head = Math.min(len * 0.35, mm(28));
+      const mat = new THREE.MeshStandardMaterial({ color: colour, roughness: 0.45 });
+      const shaft = new THREE.Mesh(new THREE.CylinderGeometry(mm(radiusMm), mm(radiusMm), len - head, 10), mat);
+      shaft.position.y = (len - head) / 2;
+      const cone = new THREE.Mesh(new THREE.ConeGeometry(mm(radiusMm * 3), head, 16), mat);
+      cone.position.y = len - head / 2;
+      group.add(shaft, cone);
+      group.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), v.clone().normalize());
+    }
+    group.position.copy(a);
+    return add(kind, group);
   }
 
   // Sets units and up axis and points the camera at `centre` from `radius` (trial units) away.
