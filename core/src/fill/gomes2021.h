@@ -1,0 +1,43 @@
+// gomes2021, the loop of §3.3 in three parts that a caller may run apart: the plan (auxiliary markers A_i, the UKF
+// and pass settings, which passes the gaps need and how far each must go), one pass (passes.h), and the fusion of
+// the forward and backward estimates across each gap (§4.3). FillGomes2021 runs all three in turn; the explain
+// API (one frame of one pass, looked into) and split fills (the two passes in two workers) run the parts.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "gapfill/fill.h"
+#include "gapfill/gaps.h"
+#include "gapfill/trial.h"
+#include "kalman.h"
+#include "passes.h"
+
+namespace gapfill::gomes {
+
+struct Plan {
+  std::vector<std::vector<std::size_t>> aux;  // A_i (§3.1.1), from the calibration trial when there is one
+  UkfSettings ukf;
+  PassSettings pass;
+  // Which passes the gaps need. A gap with a valid sample before it is reachable forward, one with a valid sample
+  // after it backward; with bidirectional off, backward serves only the gaps forward cannot reach.
+  bool need_forward = false, need_backward = false;
+  std::size_t forward_stop = 0, backward_stop = 0;  // the last frame each pass must reach (inclusive)
+  std::size_t frames = 0;
+  bool bidirectional = true;
+
+  bool ForwardReaches(const Gap& g) const { return g.first > 0; }
+  bool BackwardReaches(const Gap& g) const { return g.last + 1 < frames; }
+  bool BackwardServes(const Gap& g) const { return BackwardReaches(g) && (bidirectional || !ForwardReaches(g)); }
+};
+
+// The plan for filling `gaps` (FindGaps(trial)) of `trial` with `options`; `calibration` (or null) gives A_i.
+Plan MakePlan(const Trial& trial, const FillOptions& options, const Trial* calibration, const std::vector<Gap>& gaps);
+
+// Writes the fused estimate of every gap sample that a pass estimated into `trial` (state kFilled): the forward
+// estimate alone, the backward alone, or, where both exist, (1 − w)·forward + w·backward with w = BackwardWeight.
+// A pass that did not run is null. Calls progress.Update over [0.95, 1] and returns false when that asks to stop.
+bool Fuse(Trial& trial, const Plan& plan, const std::vector<Gap>& gaps, const PassResult* forward,
+          const PassResult* backward, double fusion_steepness, Progress& progress);
+
+}  // namespace gapfill::gomes
