@@ -34,7 +34,10 @@ void ForEachBlock(const FrameProblem& problem, const double* x, bool jacobians, 
     block.size = 1;
     block.a = t.marker;
     block.b = t.other.variable;
-    if (problem.unbounded_distances) {
+    if (!problem.principle1) {
+      block.r[0] = 0.0;
+      if (jacobians) block.ja.row(0).setZero();
+    } else if (problem.unbounded_distances) {
       block.r[0] = z;
       if (jacobians) block.ja.row(0) = n.transpose() / t.sd;
     } else {
@@ -43,9 +46,9 @@ void ForEachBlock(const FrameProblem& problem, const double* x, bool jacobians, 
     }
     if (jacobians) block.jb.row(0) = -block.ja.row(0);
     visit(block);
-    block.r[0] = (d - t.mean) / t.mean;                         // d_ips / μ_dij, Eq. 9
+    block.r[0] = problem.principle3 ? (d - t.mean) / t.mean : 0.0;  // d_ips / μ_dij, Eq. 9
     if (jacobians) {
-      block.ja.row(0) = n.transpose() / t.mean;
+      block.ja.row(0) = problem.principle3 ? Eigen::RowVector3d(n.transpose() / t.mean) : Eigen::RowVector3d::Zero();
       block.jb.row(0) = -block.ja.row(0);
     }
     visit(block);
@@ -69,6 +72,10 @@ void ForEachBlock(const FrameProblem& problem, const double* x, bool jacobians, 
     block.b = -1;
     for (int k = 0; k < 3; ++k) block.r[k] = u[k] * g;
     if (jacobians) block.ja = g * Eigen::Matrix3d::Identity() + dg_over_a * (u * u.transpose());  // d(u g)/du
+    if (!problem.principle2) {
+      for (int k = 0; k < 3; ++k) block.r[k] = 0.0;
+      if (jacobians) block.ja.setZero();
+    }
     visit(block);
   }
 }
@@ -188,9 +195,11 @@ struct Workspace {
   // same trust-region updates and stopping rules), but with the normal equations assembled block by block:
   // TinySolver forms JᵀJ densely, O(rows · parameters²), which dominated on the joint problems of full-body
   // trials; here it is O(rows) plus the P×P factorisation.
-  SolveSummary Solve(const FrameProblem& problem, const FrameSolver::Options& options) {
+  SolveSummary Solve(const FrameProblem& problem, const FrameSolver::Options& options,
+                     std::vector<Eigen::VectorXd>* iterates) {
     SolveSummary summary;
     const Eigen::Index n = x.size();
+    if (iterates) iterates->emplace_back(x);
     double cost2 = Evaluate(problem, x, jtj, g);
     scaling = (1.0 + jtj.diagonal().array().sqrt()).inverse();  // 1 / (1 + ‖column of J‖)
     bool scaled = false;
@@ -240,6 +249,7 @@ struct Workspace {
       const double rho = cost_change / model_change;
       if (rho > 0.0) {
         x = x_new;
+        if (iterates) iterates->emplace_back(x);
         cost2 = new_cost2;
         jtj.swap(jtj_new);
         g.swap(g_new);
@@ -275,12 +285,12 @@ SolveSummary FrameSolver::Solve(const FrameProblem& problem, Eigen::VectorXd& x)
   if (problem.RawResidualCount() == 0 || problem.variables == 0) return {};
   if (problem.variables == 1) {
     work_->one.x = x;
-    const SolveSummary s = work_->one.Solve(problem, options);
+    const SolveSummary s = work_->one.Solve(problem, options, iterates);
     x = work_->one.x;
     return s;
   }
   work_->joint.x = x;
-  const SolveSummary s = work_->joint.Solve(problem, options);
+  const SolveSummary s = work_->joint.Solve(problem, options, iterates);
   x = work_->joint.x;
   return s;
 }

@@ -49,6 +49,10 @@ struct FrameProblem {
   // Principle 1 as z₁ itself instead of erf(z₁/√2): not the paper's objective, but one whose pull does not vanish
   // beyond a few σ. Used only to find a second starting point (passes.cc).
   bool unbounded_distances = false;
+  // Which principles take part (the explain API re-solves a frame with some switched off). A principle that is
+  // off keeps its blocks in the layout below, with residual and Jacobian 0, so the terms and their order stay
+  // those of the pass; with all on (the pass) nothing changes.
+  bool principle1 = true, principle2 = true, principle3 = true;  // Eq. 5, Eq. 8, Eq. 9
   std::vector<DistanceTerm> distances;
   std::vector<MotionTerm> motions;
 
@@ -84,6 +88,9 @@ class FrameSolver {
     double initial_trust_region_radius = 1e4;
   };
   Options options;
+  // When set, Solve appends the initial guess and then every accepted iterate (3·variables values each) here;
+  // for the explain API. Recording changes nothing in the solve.
+  std::vector<Eigen::VectorXd>* iterates = nullptr;
   FrameSolver();
   ~FrameSolver();
   FrameSolver(const FrameSolver&) = delete;

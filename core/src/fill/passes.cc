@@ -53,9 +53,58 @@ double BackwardWeight(std::size_t frame, const Gap& gap, double steepness) {
   return 0.5 + 0.5 * std::tanh(steepness * (t - 0.5) / 2.0) / std::tanh(steepness / 4.0);
 }
 
+SolveSummary SolveFrameProblem(FrameSolver& solver, const FrameProblem& problem, Eigen::VectorXd& x,
+                               FrameProblem& distance_only, std::vector<double>& scratch, SolveTrace* trace) {
+  // The paper starts from the UKF prediction. Its objective is not convex (erf saturates beyond a few σ and
+  // soft-L1 is concave in |r|), and a prediction that has drifted a few σ_dij sits in a local minimum
+  // where the distances no longer pull (docs/algorithm.md). So where the solution leaves a distance more
+  // than 3σ_dij off, a second start: the minimiser of the distance principles alone, with z₁ in place of
+  // erf(z₁/√2) so that they pull from any distance (Eqs. 5, 9), from the same prediction; then the full
+  // problem from there. The lower full cost wins (ties: the first), which is the paper's objective minimised
+  // better, not a different objective.
+  std::vector<Eigen::VectorXd>* const record = solver.iterates;
+  std::vector<Eigen::VectorXd> second;
+  if (trace) {
+    *trace = SolveTrace();
+    solver.iterates = &trace->iterates;
+  }
+  const Eigen::VectorXd start = x;
+  SolveSummary s = solver.Solve(problem, x);
+  if (trace) {
+    trace->initial_cost = s.initial_cost;
+    trace->final_cost = s.final_cost;
+  }
+  if (!problem.motions.empty() && problem.principle2 && HasSaturatedDistance(problem, x, scratch)) {
+    distance_only.variables = problem.variables;
+    distance_only.unbounded_distances = true;
+    distance_only.principle1 = problem.principle1;
+    distance_only.principle3 = problem.principle3;
+    distance_only.distances = problem.distances;
+    distance_only.motions.clear();
+    Eigen::VectorXd y = start;
+    if (trace) solver.iterates = &second;
+    const SolveSummary s0 = solver.Solve(distance_only, y);
+    if (trace && !second.empty()) second.pop_back();  // the full solve records its start, s0's last iterate, again
+    const SolveSummary s1 = solver.Solve(problem, y);
+    if (s1.final_cost < s.final_cost) {
+      x = y;
+      s.variance = s1.variance;
+      if (trace) {
+        trace->iterates.swap(second);
+        trace->second_start_won = true;
+        trace->final_cost = s1.final_cost;
+      }
+    }
+    if (trace) trace->second_start_tried = true;
+    s.iterations += s0.iterations + s1.iterations;
+  }
+  solver.iterates = record;
+  return s;
+}
+
 bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& aux, Direction direction,
              std::size_t stop_frame, const PassSettings& settings, SharedGain& gain, Progress& progress,
-             std::string_view stage, double begin, double end, PassResult& result) {
+             std::string_view stage, double begin, double end, PassResult& result, PassProbe* probe) {
   const std::size_t frames = trial.frames, n = trial.markers();
   const bool forward = direction == Direction::kForward;
   const double eps = settings.measurement_error, dt = settings.dt;
@@ -124,6 +173,13 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
         problem.distances.clear();
         problem.motions.clear();
         x.resize(3 * static_cast<Eigen::Index>(group.size()));
+        // The explain API's probe: this group holds the probed sample.
+        const bool probing = probe && f == probe->frame &&
+                             std::find(group.begin(), group.end(), probe->marker) != group.end();
+        if (probing) {
+          probe->distance_markers.clear();
+          probe->donors.clear();
+        }
         auto variable_of = [&](std::size_t m) {
           for (std::size_t v = 0; v < group.size(); ++v)
             if (group[v] == m) return static_cast<int>(v);
@@ -142,6 +198,7 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
             if (ref.variable < 0)  // measured, or solved this frame, or else the filter's prediction
               ref.position = present[f * n + j] ? Point(result.xyz, f * n + j) : prediction[j];
             problem.distances.push_back({static_cast<int>(v), ref, p.distance.mean, std::max(p.distance.sd(), eps)});
+            if (probing) probe->distance_markers.push_back(j);
           }
           // Principle 2 (Eqs. 6–8): h ∈ R_i(f) with the lowest σ_vi/vh(f) among those whose position at f is known
           // before this solve (a marker solved in this same problem has no velocity yet).
@@ -170,38 +227,29 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
                                        eps * std::sqrt(1.0 + 2.0 * mu * mu)});
           motion.scale = std::sqrt(own * own + std::min(variance[i], 1e8 * eps * eps));
           problem.motions.push_back(motion);
+          if (probing) probe->donors.push_back({h, best->ratio.mean, best->ratio.sd(), step_h});
         }
         start = x;
         if (problem.RawResidualCount() == 0) {
           result.counters.kalman_only += group.size();  // §6.3: no helper marker, the filter's prediction stands
           for (std::size_t i : group) variance_now[i] = 0.0;
-        } else {
-          // The paper starts from the UKF prediction. Its objective is not convex (erf saturates beyond a few σ and
-          // soft-L1 is concave in |r|), and a prediction that has drifted a few σ_dij sits in a local minimum
-          // where the distances no longer pull (docs/algorithm.md). So where the solution leaves a distance more
-          // than 3σ_dij off, a second start: the minimiser of the distance principles alone, with z₁ in place of
-          // erf(z₁/√2) so that they pull from any distance (Eqs. 5, 9), from the same prediction; then the full
-          // problem from there. The lower full cost wins (ties: the first), which is the paper's objective minimised
-          // better, not a different objective.
-          SolveSummary s = solver.Solve(problem, x);
-          if (!problem.motions.empty() && HasSaturatedDistance(problem, x, scratch)) {
-            distance_only.variables = problem.variables;
-            distance_only.unbounded_distances = true;
-            distance_only.distances = problem.distances;
-            distance_only.motions.clear();
-            Eigen::VectorXd y = start;
-            const SolveSummary s0 = solver.Solve(distance_only, y);
-            const SolveSummary s1 = solver.Solve(problem, y);
-            if (s1.final_cost < s.final_cost) {
-              x = y;
-              s.variance = s1.variance;
-            }
-            s.iterations += s0.iterations + s1.iterations;
-          }
+        } else {  // the UKF prediction as the start, and a second start where it is needed (SolveFrameProblem)
+          const SolveSummary s = SolveFrameProblem(solver, problem, x, distance_only, scratch,
+                                                   probing ? &probe->trace : nullptr);
           ++result.counters.problems;
           result.counters.variables += group.size();
           result.counters.iterations += static_cast<std::size_t>(s.iterations);
           for (std::size_t v = 0; v < group.size(); ++v) variance_now[group[v]] = s.variance[v];
+        }
+        if (probing) {
+          probe->reached = true;
+          probe->group = group;
+          probe->variable = variable_of(probe->marker);
+          probe->set = set_of(probe->marker);
+          probe->problem = problem;
+          probe->start = start;
+          probe->solution = x;
+          probe->solved = problem.RawResidualCount() != 0;
         }
         for (std::size_t v = 0; v < group.size(); ++v) {
           const std::size_t i = group[v], s = f * n + i;

@@ -17,7 +17,9 @@
 #include "gapfill/fill.h"
 #include "gapfill/gaps.h"
 #include "gapfill/trial.h"
+#include "frame_problem.h"
 #include "kalman.h"
+#include "reconstruction_sets.h"
 
 namespace gapfill::gomes {
 
@@ -40,13 +42,56 @@ struct PassResult {
   PassCounters counters;
 };
 
+// What a pass's solve of one frame problem went through, for the explain API: the iterates of the start that won
+// (the UKF prediction first; after a winning second start, those of the distance-only solve and then of the full
+// problem from its minimiser), and whether the second start was tried and won.
+struct SolveTrace {
+  std::vector<Eigen::VectorXd> iterates;
+  bool second_start_tried = false, second_start_won = false;
+  double initial_cost = 0.0, final_cost = 0.0;  // ½ Σ ρ(‖block‖²) of `problem` at the start and at the result
+};
+
+// Minimises a frame problem from the initial guess in x (replaced by the result) as RunPass does (§3.2.2 and the
+// second start of docs/algorithm.md): one solve from x; then, where principle 2 has a term, principle 1 is on and
+// some |z₁| > 3 at that solution, the distance principles alone (z₁ unbounded) from the same x and the full problem
+// from their minimiser, the lower full cost winning (ties: the first). `distance_only` and `scratch` are
+// workspaces. Returns the first solve's summary with the iterations of all solves and the winner's variances.
+// `trace` (may be null) receives the record above.
+SolveSummary SolveFrameProblem(FrameSolver& solver, const FrameProblem& problem, Eigen::VectorXd& x,
+                               FrameProblem& distance_only, std::vector<double>& scratch, SolveTrace* trace);
+
+// The donor of a principle-2 term (Eqs. 6–8): h, the statistics of ‖v_i‖/‖v_h‖ over the frames so far, and
+// v_h(f)·dt = m_h(f) − m_h(prev).
+struct MotionDonor {
+  std::size_t marker = 0;
+  double ratio_mean = 0.0, ratio_sd = 0.0;  // μ_vi/vh(f), σ_vi/vh(f)
+  Eigen::Vector3d step = Eigen::Vector3d::Zero();
+};
+
+// A look into one sample of a pass (the explain API): set frame and marker, pass it to RunPass, and where the pass
+// estimates that sample it records the frame problem exactly as it was solved. Recording changes nothing in the
+// pass.
+struct PassProbe {
+  std::size_t frame = 0, marker = 0;     // in: the sample to look into
+  bool reached = false;                  // out: the pass estimated it; the fields below are set
+  std::vector<std::size_t> group;        // the problem's variable markers (variable v is group[v])
+  int variable = 0;                      // the probed marker's index in `group`
+  ReconstructionSet set;                 // R_i(f) of the probed marker (§3.2.1)
+  FrameProblem problem;                  // every term of the problem, as solved
+  std::vector<std::size_t> distance_markers;  // j of each problem.distances[k]
+  std::vector<MotionDonor> donors;            // h of each problem.motions[k]
+  Eigen::VectorXd start, solution;       // the initial guess (UKF predictions) and the solver's result
+  bool solved = false;                   // false: no residual at all, the UKF prediction stands (§6.3)
+  SolveTrace trace;                      // when solved
+};
+
 // Runs one pass from the first frame of `direction` through `stop_frame` (inclusive; frames beyond it cannot
 // change what the pass gives up to it, so a caller stops where the last gap it needs ends). `aux` holds A_i
 // (§3.1.1). Calls progress.Update(begin + (end − begin)·done, stage) once per frame and returns false, at once,
 // when that asks to stop.
 bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& aux, Direction direction,
              std::size_t stop_frame, const PassSettings& settings, SharedGain& gain, Progress& progress,
-             std::string_view stage, double begin, double end, PassResult& result);
+             std::string_view stage, double begin, double end, PassResult& result, PassProbe* probe = nullptr);
 
 // The weight of the backward estimate at `frame` of a gap (the forward one gets 1 − w): a logistic curve of the
 // position t ∈ [0, 1] across the gap (t = 0 at its first frame, 1 at its last, ½ for a one-frame gap) with slope
