@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "gapfill/error.h"
+#include "gapfill/explain.h"
 #include "gapfill/fill.h"
 #include "gapfill/formats.h"
 #include "gapfill/gaps.h"
@@ -536,6 +537,166 @@ val EvaluateMethods(const val& spec, const val& progress) {
   });
 }
 
+// ---- explain (issue 7; /work/explain-protocol.md, wasm/README.md) ----------------------------------------------
+
+val PointValue(const gapfill::Point3& p) {
+  val a = val::array();
+  for (std::size_t k = 0; k < 3; ++k) a.set(k, p[k]);
+  return a;
+}
+
+val PointOrNull(const std::optional<gapfill::Point3>& p) { return p ? PointValue(*p) : val::null(); }
+
+val MarkerRef(const Trial& t, std::size_t m) {
+  val o = val::object();
+  o.set("marker", m);
+  o.set("label", t.labels[m]);
+  return o;
+}
+
+// The key of a principle subset in the reply: '123', '12', ..., '3'.
+std::string SubsetKey(int mask) {
+  std::string key;
+  for (int p = 0; p < 3; ++p)
+    if (mask & (1 << p)) key += static_cast<char>('1' + p);
+  return key;
+}
+
+val ExplainedPassValue(const gapfill::ExplainedPass& p, const Trial& t, int requested) {
+  val d = val::object();
+  val rec = val::array();
+  for (std::size_t k = 0; k < p.reconstruction.size(); ++k) {
+    const auto& r = p.reconstruction[k];
+    val o = MarkerRef(t, r.marker);
+    o.set("position", PointValue(r.position));
+    o.set("joint", r.joint);
+    o.set("mean", r.mean);
+    o.set("sd", r.sd);
+    o.set("distance", r.distance);
+    o.set("projection", PointValue(r.projection));
+    o.set("residualP1", r.residual_p1);
+    o.set("residualP3", r.residual_p3);
+    rec.set(k, o);
+  }
+  d.set("reconstruction", rec);
+  val set = val::array();
+  for (std::size_t k = 0; k < p.reconstruction_set.size(); ++k) set.set(k, MarkerRef(t, p.reconstruction_set[k]));
+  d.set("reconstructionSet", set);
+  d.set("condition2", p.condition2);
+  if (p.donor) {
+    val h = MarkerRef(t, p.donor->marker);
+    h.set("velocity", PointValue(p.donor->velocity));
+    h.set("ratioMean", p.donor->ratio_mean);
+    h.set("ratioSd", p.donor->ratio_sd);
+    h.set("predicted", PointValue(p.donor->predicted));
+    h.set("scale", p.donor->scale);
+    h.set("residualP2", PointValue(p.donor->residual_p2));
+    d.set("donor", h);
+  } else {
+    d.set("donor", val::null());
+  }
+  d.set("ukf", PointValue(p.ukf));
+  val iterates = val::array();
+  for (std::size_t k = 0; k < p.iterates.size(); ++k) iterates.set(k, PointValue(p.iterates[k]));
+  d.set("iterates", iterates);
+  d.set("estimate", PointValue(p.estimate));
+  val joint = val::array();
+  for (std::size_t k = 0; k < p.joint.size(); ++k) joint.set(k, MarkerRef(t, p.joint[k]));
+  d.set("joint", joint);
+  val cost = val::object();
+  cost.set("initial", p.initial_cost);
+  cost.set("final", p.final_cost);
+  d.set("cost", cost);
+  d.set("kalmanOnly", p.kalman_only);
+  d.set("secondStart", p.second_start_tried ? val(p.second_start_won ? "won" : "tried") : val::null());
+  val subsets = val::object();
+  for (int mask = 7; mask >= 1; --mask) subsets.set(SubsetKey(mask), PointOrNull(p.subsets[mask]));
+  d.set("subsets", subsets);
+  d.set("resolved", PointOrNull(p.subsets[requested]));
+  return d;
+}
+
+gapfill::Principles PrinciplesFrom(const val& js) {
+  gapfill::Principles p;
+  if (js.isUndefined() || js.isNull()) return p;
+  if (js.typeOf().as<std::string>() != "object")
+    throw gapfill::Error(gapfill::ErrorKind::kInvalidOptions, "principles must be an object {p1, p2, p3}");
+  for (const char* key : {"p1", "p2", "p3"}) {
+    const val v = js[key];
+    if (v.isUndefined()) continue;
+    if (v.typeOf().as<std::string>() != "boolean")
+      throw gapfill::Error(gapfill::ErrorKind::kInvalidOptions,
+                           std::string("principles.") + key + " = " + val::global("String")(v).as<std::string>() +
+                               ": must be true or false");
+    (key[1] == '1' ? p.p1 : key[1] == '2' ? p.p2 : p.p3) = v.as<bool>();
+  }
+  if (p.Mask() == 0)
+    throw gapfill::Error(gapfill::ErrorKind::kInvalidOptions, "principles: at least one of p1, p2, p3 must be on");
+  return p;
+}
+
+// Explains the fill of the trial as loaded (or as knocked out: then with the removed sample as truth) at one
+// missing sample. → the `explained` reply's fields (/work/explain-protocol.md) or {error}.
+val ExplainSample(const val& marker, const val& frame, const val& options, const val& principles) {
+  return Guard([&] {
+    const gapfill::FillOptions o = OptionsFrom(options);
+    const gapfill::Principles wanted = PrinciplesFrom(principles);
+    const Session& s = TheSession();
+    if (!s.base) NothingLoaded();
+    const Trial& t = *s.base;
+    val spec = val::object();
+    spec.set("marker", marker);
+    spec.set("frame", frame);
+    for (const char* key : {"marker", "frame"})
+      if (spec[key].isUndefined() || spec[key].isNull())
+        throw gapfill::Error(gapfill::ErrorKind::kInvalidOptions, std::string("explain: ") + key + " is required");
+    const std::size_t m = SizeField(spec, "marker", t.markers()), f = SizeField(spec, "frame", t.frames);
+    std::optional<gapfill::Point3> truth;
+    if (s.mask && m < t.markers() && f < t.frames && s.mask->removed[t.sample(f, m)]) {
+      const double* p = s.loaded->at(f, m);
+      truth = gapfill::Point3{p[0], p[1], p[2]};
+    }
+    const gapfill::Explanation e = gapfill::Explain(t, m, f, o, nullptr, truth);
+    val r = val::object();
+    r.set("marker", e.marker);
+    r.set("label", t.labels[e.marker]);
+    r.set("frame", e.frame);
+    val gap = val::object();
+    gap.set("first", e.gap.first);
+    gap.set("last", e.gap.last);
+    r.set("gap", gap);
+    r.set("truth", PointOrNull(e.truth));
+    val aux = val::array();
+    for (std::size_t k = 0; k < e.auxiliary.size(); ++k) {
+      val a = MarkerRef(t, e.auxiliary[k].marker);
+      a.set("mean", e.auxiliary[k].mean);
+      a.set("sd", e.auxiliary[k].sd);
+      aux.set(k, a);
+    }
+    r.set("auxiliary", aux);
+    r.set("forward", e.forward ? ExplainedPassValue(*e.forward, t, wanted.Mask()) : val::null());
+    r.set("backward", e.backward ? ExplainedPassValue(*e.backward, t, wanted.Mask()) : val::null());
+    val fusion = val::object(), frames = val::array(), weights = val::array(), fwd = val::array(),
+        bwd = val::array(), fused = val::array();
+    for (std::size_t k = 0; k < e.fusion.frames.size(); ++k) {
+      frames.set(k, e.fusion.frames[k]);
+      weights.set(k, e.fusion.weight_backward[k]);
+      fwd.set(k, PointOrNull(e.fusion.forward[k]));
+      bwd.set(k, PointOrNull(e.fusion.backward[k]));
+      fused.set(k, PointOrNull(e.fusion.fused[k]));
+    }
+    fusion.set("frames", frames);
+    fusion.set("weightBackward", weights);
+    fusion.set("forward", fwd);
+    fusion.set("backward", bwd);
+    fusion.set("fused", fused);
+    r.set("fusion", fusion);
+    r.set("estimate", PointValue(e.estimate));
+    r.set("errorMm", e.error_mm ? val(*e.error_mm) : val::null());
+    return r;
+  });
+}
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(gapfill_core) {
@@ -551,5 +712,6 @@ EMSCRIPTEN_BINDINGS(gapfill_core) {
   function("knockout", &KnockoutTrial);
   function("metrics", &MetricsOfCurrent);
   function("evaluate", &EvaluateMethods);
+  function("explain", &ExplainSample);
   emscripten::constant("hasEvaluation", true);  // knockout, metrics and evaluate are always built
 }

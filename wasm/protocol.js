@@ -42,7 +42,12 @@ export const Request = Object.freeze({
   KNOCKOUT: 'knockout',
   /** (added) {type:'metrics', id} → Reply.MEASURED: the latest fill against the trial as loaded, after a knockout. */
   METRICS: 'metrics',
-  /** Reserved for the teaching view (a later issue); answered with an 'unsupported' error for now. */
+  /**
+   * (added, issue 7) {type:'explain', id, marker, frame, options:{method:'gomes2021', ...FillOptions fields},
+   *  principles:{p1, p2, p3} (default all)} → Reply.EXPLAINED: the gomes2021 fill of the trial as loaded (or as
+   * knocked out, then with the truth) looked into at one missing sample. Fields: /work/explain-protocol.md and
+   * wasm/README.md; an error 'invalid options' when the sample is not missing or not filled.
+   */
   EXPLAIN: 'explain',
 });
 
@@ -79,6 +84,16 @@ export const Reply = Object.freeze({
   KNOCKED_OUT: 'knockedOut',
   /** (added) {type:'measured', id, rmsePoseMm, rmseMarkerMm, maxErrorMm, samples, unfilledSamples} */
   MEASURED: 'measured',
+  /**
+   * (added, issue 7) {type:'explained', id, marker, label, frame, gap:{first, last}, truth, auxiliary:[{marker,
+   *  label, mean, sd}], forward: Direction|null, backward: Direction|null, fusion:{frames, weightBackward, forward,
+   *  backward, fused}, estimate, errorMm}; Direction = {reconstruction:[{marker, label, position, joint (added),
+   *  mean, sd, distance, projection, residualP1, residualP3}], reconstructionSet (added), condition2 (added),
+   *  donor:{marker, label, velocity, ratioMean, ratioSd, predicted, scale, residualP2}|null, ukf, iterates,
+   *  estimate, joint:[{marker, label}], cost:{initial, final}, kalmanOnly (added), secondStart (added:
+   *  null|'tried'|'won'), subsets:{'123', '12', '13', '23', '1', '2', '3'}, resolved}. Points are [x, y, z].
+   */
+  EXPLAINED: 'explained',
   /** {type:'error', id, request (added: the request type), kind: ErrorKind, message} */
   ERROR: 'error',
 });
@@ -101,7 +116,7 @@ export const REPLIES = Object.freeze({
   [Request.EVALUATE]: [Reply.PROGRESS, Reply.EVALUATED, Reply.ERROR],
   [Request.KNOCKOUT]: [Reply.KNOCKED_OUT, Reply.ERROR],
   [Request.METRICS]: [Reply.MEASURED, Reply.ERROR],
-  [Request.EXPLAIN]: [Reply.ERROR],
+  [Request.EXPLAIN]: [Reply.EXPLAINED, Reply.ERROR],
 });
 
 /** Formats an `export` request may name, and the extension of the suggested file name. */

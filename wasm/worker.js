@@ -103,6 +103,12 @@ export function metrics(core, request) {
   return reply(request, Reply.MEASURED, core.metrics());
 }
 
+/** Explains the fill at one missing sample of the trial as loaded or knocked out (/work/explain-protocol.md). */
+export function explain(core, request) {
+  return reply(request, Reply.EXPLAINED,
+               core.explain(request.marker, request.frame, request.options ?? {}, request.principles ?? {}));
+}
+
 const handlers = {
   [Request.INIT]: init,
   [Request.LOAD]: load,
@@ -112,8 +118,7 @@ const handlers = {
   [Request.EVALUATE]: evaluate,
   [Request.KNOCKOUT]: knockout,
   [Request.METRICS]: metrics,
-  [Request.EXPLAIN]: (core, request) =>
-    errorReply(request, ErrorKind.UNSUPPORTED, 'explain is reserved for the teaching view and not built yet'),
+  [Request.EXPLAIN]: explain,
 };
 
 /** Answers one request: returns the final reply; progress replies go to `post` before it. Never throws. */

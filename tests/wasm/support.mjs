@@ -6,6 +6,10 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import assert from 'node:assert/strict';
+
+import { REPLIES, Reply } from '../../wasm/protocol.js';
+import { handle } from '../../wasm/worker.js';
 
 export const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 export const dist = process.env.GAPFILL_WASM_DIST || path.join(repo, 'build/wasm/dist');
@@ -16,6 +20,21 @@ const sharedDir = process.env.GAPFILL_DATA || process.env.GAPFILL_SHARED_DATA ||
 export async function loadCore() {
   const { default: createGapfillCore } = await import(path.join(dist, 'gapfill_core.mjs'));
   return createGapfillCore({ wasmBinary: fs.readFileSync(path.join(dist, 'gapfill_core.wasm')) });
+}
+
+/**
+ * Runs one request through the worker's `handle` with `core`; returns {final, progress}. Checks that every reply
+ * is one the protocol allows for the request, carries its id, and that only progress replies come before the last.
+ */
+export function runRequest(core, request) {
+  const progress = [];
+  const final = handle(core, request, (m) => progress.push(m));
+  for (const m of [...progress, final]) {
+    assert.ok(REPLIES[request.type].includes(m.type), `${request.type} may answer ${m.type}`);
+    assert.equal(m.id, request.id);
+  }
+  assert.ok(progress.every((m) => m.type === Reply.PROGRESS));
+  return { final, progress };
 }
 
 /** The path of a shared recording, or null when ../shared/data is absent (a bare clone). */

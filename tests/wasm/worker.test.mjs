@@ -7,23 +7,13 @@ import path from 'node:path';
 import { test } from 'node:test';
 import vm from 'node:vm';
 
-import { ErrorKind, REPLIES, Reply, Request, transferablesOf } from '../../wasm/protocol.js';
+import { ErrorKind, Reply, Request, transferablesOf } from '../../wasm/protocol.js';
 import { handle, serve, suggestedName } from '../../wasm/worker.js';
-import { dist, loadCore, notBuiltYet, skipWithoutShared, sharedFile, straightLinePoint, straightLinesCsv } from './support.mjs';
+import { dist, loadCore, notBuiltYet, runRequest, skipWithoutShared, sharedFile, straightLinePoint, straightLinesCsv } from './support.mjs';
 
 const core = await loadCore();
 
-// Runs one request; returns {final, progress}. Checks that every reply is one the protocol allows and carries the id.
-function run(request) {
-  const progress = [];
-  const final = handle(core, request, (m) => progress.push(m));
-  for (const m of [...progress, final]) {
-    assert.ok(REPLIES[request.type].includes(m.type), `${request.type} may answer ${m.type}`);
-    assert.equal(m.id, request.id);
-  }
-  assert.ok(progress.every((m) => m.type === Reply.PROGRESS));
-  return { final, progress };
-}
+const run = (request) => runRequest(core, request);
 
 const bytesOf = (text) => new TextEncoder().encode(text).buffer;
 
@@ -91,8 +81,10 @@ test('evaluate answers evaluated, or says that evaluation is not built yet', () 
   else assert.deepEqual([final.kind, final.message], [ErrorKind.UNSUPPORTED, 'knock-out evaluation is not built yet']);
 });
 
-test('explain is reserved and unknown request types are internal errors', () => {
-  assert.equal(run({ type: Request.EXPLAIN, id: 25 }).final.kind, ErrorKind.UNSUPPORTED);
+test('explain without a sample answers an error (tests/wasm/explain.test.mjs has the rest); unknown request types are internal errors', () => {
+  const explained = run({ type: Request.EXPLAIN, id: 25 }).final;
+  assert.equal(explained.type, Reply.ERROR);
+  assert.ok([ErrorKind.INVALID_INPUT, ErrorKind.INVALID_OPTIONS].includes(explained.kind), explained.message);
   const r = handle(core, { type: 'frobnicate', id: 26 });
   assert.deepEqual(r, { type: Reply.ERROR, id: 26, request: 'frobnicate', kind: ErrorKind.INTERNAL,
                         message: "unknown request type 'frobnicate'" });
