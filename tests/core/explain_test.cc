@@ -11,6 +11,7 @@
 #include "body_trial.h"
 #include "synthetic.h"
 #include "gtest/gtest.h"
+#include "walker.h"
 
 namespace gapfill {
 namespace {
@@ -170,6 +171,38 @@ TEST(Explain, ListsTheAuxiliaryMarkersSteadiestFirstAndTheUkfGuess) {
                       e.forward->donor->velocity[1] * e.forward->donor->velocity[1] +
                       e.forward->donor->velocity[2] * e.forward->donor->velocity[2]),
             1.0);
+}
+
+// The page's demo trial (gapfill-synth --gaps: the walker with occlusion gaps, seed 1), every gap at several frames:
+// the estimate is Fill()'s, and where the second start won, the path shown is the one that won.
+TEST(Explain, ExplainsTheDemoWalkerWhereverItIsFilledIncludingWonSecondStarts) {
+  synth::WalkerOptions o;
+  Trial t = synth::MakeWalker(o);
+  synth::AddOcclusionGaps(t, o.seed);
+  const FillResult filled = Fill(t, FillOptions{});
+  int won = 0, explained = 0;
+  for (const Gap& g : FindGaps(t)) {
+    std::vector<std::size_t> frames;  // every eighth frame of the gap, and its last
+    for (std::size_t f = g.first; f <= g.last; f += 8) frames.push_back(f);
+    if (frames.back() != g.last) frames.push_back(g.last);
+    for (std::size_t f : frames) {
+      const Explanation e = Explain(t, g.marker, f, FillOptions{});
+      ++explained;
+      ASSERT_EQ(e.estimate, At(filled.trial, f, g.marker)) << t.labels[g.marker] << " frame " << f;
+      for (const auto* pass : {&e.forward, &e.backward}) {
+        if (!*pass) continue;
+        const ExplainedPass& p = **pass;
+        EXPECT_EQ(p.iterates.front(), p.ukf);
+        EXPECT_EQ(p.iterates.back(), p.estimate);
+        ASSERT_TRUE(p.subsets[7]);
+        EXPECT_EQ(*p.subsets[7], p.estimate);
+        EXPECT_TRUE(p.second_start_tried || !p.second_start_won);
+        won += p.second_start_won;
+      }
+    }
+  }
+  EXPECT_GT(explained, 40);
+  EXPECT_GT(won, 0) << "the walker's wrist gaps should need the second start somewhere";
 }
 
 TEST(Explain, RefusesSamplesThatAreNotFilledWithClearMessages) {

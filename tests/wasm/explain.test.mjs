@@ -2,10 +2,13 @@
 // reply has every field of the protocol, its estimate is what a fill writes, toggled principles re-solve as the
 // subsets say, a knocked-out sample comes with its truth and error, and bad requests get clear errors.
 import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import path from 'node:path';
 import { test } from 'node:test';
 
 import { ErrorKind, Reply, Request } from '../../wasm/protocol.js';
-import { loadCore, runRequest } from './support.mjs';
+import { loadCore, nativeCli, runRequest, tempDir } from './support.mjs';
 
 const core = await loadCore();
 
@@ -164,4 +167,41 @@ test('explain refuses what it cannot explain with clear messages', () => {
     const final = run({ type: Request.EXPLAIN, id: 100 + i, options: {}, ...fields });
     assert.deepEqual(final, { type: Reply.ERROR, id: 100 + i, request: 'explain', kind: ErrorKind.INVALID_OPTIONS, message });
   }
+});
+
+// The page's demo trial, made as tools/lib/build-web.mjs makes it (gapfill-synth --gaps), when the native tools are
+// built: every gap explained at its first, middle and last frame gives what the fill writes.
+test('on the demo walker every gap is explained as it is filled, the one at frame 0 by the backward pass alone', (t) => {
+  const synth = path.join(path.dirname(nativeCli), 'gapfill-synth');
+  if (!fs.existsSync(synth)) {
+    t.skip(`SKIPPED: ${synth} is not built (the native stage builds it)`);
+    return;
+  }
+  const file = path.join(tempDir(), 'demo.c3d');
+  execFileSync(synth, ['--gaps', '-o', file]);
+  const loaded = run({ type: Request.LOAD, id: 200, name: 'demo.c3d', bytes: new Uint8Array(fs.readFileSync(file)) });
+  assert.equal(loaded.type, Reply.LOADED, loaded.message);
+  const markers = loaded.summary.markers.length;
+  const explained = [];
+  for (const gap of loaded.gaps)
+    for (const frame of new Set([gap.first, (gap.first + gap.last) >> 1, gap.last])) {
+      const e = run({ type: Request.EXPLAIN, id: 201, marker: gap.marker, frame, options: { method: 'gomes2021' } });
+      assert.equal(e.type, Reply.EXPLAINED, e.message);
+      assert.equal(e.label, gap.label);
+      explained.push(e);
+    }
+  const filled = run({ type: Request.FILL, id: 202, options: { method: 'gomes2021' }, float64: true });
+  for (const e of explained) {
+    const s = (e.frame * markers + e.marker) * 3;
+    assert.deepEqual(e.estimate, [...filled.points64.slice(s, s + 3)], `${e.label} at frame ${e.frame}`);
+    for (const d of [e.forward, e.backward].filter(Boolean)) {
+      assert.deepEqual(d.subsets['123'], d.estimate);
+      assert.deepEqual(d.iterates.at(-1), d.estimate);
+    }
+  }
+  const atStart = explained.find((e) => e.gap.first === 0);
+  assert.ok(atStart, 'the demo has a gap at frame 0');
+  assert.equal(atStart.forward, null);
+  assert.ok(atStart.fusion.weightBackward.every((w) => w === 1));
+  assert.deepEqual(atStart.estimate, atStart.backward.estimate);
 });
