@@ -201,6 +201,7 @@ test('the error shown matches gapfill eval for that sample, and the RMSE shown m
     removed: [{ marker: st.marker, first: st.frame, last: st.frame }] }));
   const ev = JSON.parse(execFileSync(gapfillCli, ['eval', '--truth', demoPath, '--filled', filled, '--mask', mask, '--json'], { encoding: 'utf8' }));
   assert.equal(ev.samples, 1);
+  t.diagnostic(`lesson: ${st.errorText} at ${st.label} frame ${st.frame}; gapfill eval: ${ev.rmse_marker_mm} mm; metrics over the knock-out: ${measured.rmseMarkerMm} mm`);
   assert.equal(st.errorText, `${ev.rmse_marker_mm.toFixed(2)} mm`, `lesson ${st.errorText}, gapfill eval ${ev.rmse_marker_mm} mm`);
 });
 

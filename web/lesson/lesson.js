@@ -285,6 +285,16 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     render();
   }
 
+  // Where pass `dir` had the marker one frame before this one in its own direction: its estimate there inside the
+  // gap, the measured sample just outside it; null when neither exists.
+  function previousOf(r, dir) {
+    const f = r.frame + (dir === 'forward' ? -1 : 1);
+    const k = f - r.gap.first;
+    const track = dir === 'forward' ? r.fusion.forward : r.fusion.backward;
+    if (k >= 0 && k < track.length) return track[k];
+    return f >= 0 && f < trial.frames ? pos(r.marker, f) : null;
+  }
+
   // The pass with more weight at this frame (forward in the first half of the gap).
   function preferredDirection(r) {
     if (!r.forward) return 'backward';
@@ -382,19 +392,20 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     // The view is framed on the estimate, wide enough for what this step is about.
     // Close-up (steps 2 and 4 can switch; 4 and 5 start close): millimetres around the estimate, where the
     // shells, the projections and the solver's steps can be told apart; else the body.
-    const close = step === 5 || ((step === 2 || step === 4) && (closeUp[step] ?? step === 4));
+    const close = step === 5 || ((step === 2 || step === 3 || step === 4) && (closeUp[step] ?? step === 4));
     state.view = close ? 'close-up' : 'body';
-    viewButton.hidden = !(step === 2 || step === 4) || !d;
+    viewButton.hidden = !(step === 2 || step === 3 || step === 4) || !d;
     viewButton.textContent = close ? 'Show the whole body' : 'Close-up on the estimate';
     const interest = [];
     if (step === 1) for (const a of r.auxiliary) interest.push(pos(a.marker, r.frame));
     if ((step === 2 || step === 4) && d && !close) for (const j of d.reconstruction) interest.push(j.position);
     if (step === 2 && d && close) for (const j of d.reconstruction) interest.push(d.estimate.map((v) => v + 4 * Math.max(j.sd, Math.abs(j.distance - j.mean))));
     if (step === 4 && d && close) for (const j of d.reconstruction) interest.push(d.estimate.map((v, k) => v + 4 * (j.projection[k] - v)));
-    if (step === 3 && d && d.donor) {
+    if (step === 3 && d && d.donor && !close) {
       const hp = (d.reconstruction.find((j) => j.marker === d.donor.marker) || {}).position || pos(d.donor.marker, r.frame);
       interest.push(hp, d.donor.predicted, hp && hp.map((v, k) => v + d.donor.velocity[k] * 0.1));
     }
+    if (step === 3 && d && d.donor && close) interest.push(d.donor.predicted, previousOf(r, state.direction));
     if (step === 5 && d) interest.push(d.ukf, ...d.iterates, r.truth, state.resolved && state.resolved[state.direction]);
     if (step === 6) interest.push(...r.fusion.forward, ...r.fusion.backward, ...r.fusion.fused);
     const minRadius = (close ? 8 : step === 6 ? 40 : 150) / mmPerUnit();
@@ -459,7 +470,7 @@ export function createLesson({ createWorker, demo, host = document.body, standal
       const items = [];
       for (const j of d.reconstruction) {
         const colour = colourOf(j.marker);
-        const near = { towards: d.estimate, cap: radius };
+        const near = { towards: d.estimate, cap: close ? 0.6 * radius : 0.3 * radius };
         sc?.shell('shell', j.position, Math.max(0, j.mean - j.sd), colour, { opacity: 0.16, ...near });
         sc?.shell('shell', j.position, j.mean + j.sd, colour, { opacity: 0.10, ...near });
         count('shell', 2);
@@ -479,23 +490,25 @@ export function createLesson({ createWorker, demo, host = document.body, standal
       const h = d.donor;
       if (h) {
         const hp = (d.reconstruction.find((j) => j.marker === h.marker) || {}).position || pos(h.marker, r.frame);
-        const vScale = 0.1;   // arrows: the distance covered in 0.1 s
+        // Arrows: the distance covered in 0.1 s (body view) or in one frame, dt (close-up, where the marker's
+        // arrow from where it was one frame before ends at pp_i).
+        const vScale = close ? 1 / trial.rate : 0.1;
         const vi = h.velocity.map((v) => v * h.ratioMean);
+        const prev = previousOf(r, state.direction);
         if (hp) {
           sc?.point('donor', hp, C.donor, 11);
-          sc?.arrow('donorArrow', hp, h.velocity.map((v) => v * vScale), C.donor);
           sc?.label(`donor ${h.label}`, hp, C.donor);
-          count('donor'); count('donorArrow');
+          count('donor');
         }
-        // Where this pass had the marker one frame before (measured, or its own estimate in the gap).
-        const dirSign = state.direction === 'forward' ? -1 : 1;
-        const prevFrame = r.frame + dirSign;
-        const k = prevFrame - r.gap.first;
-        const track = state.direction === 'forward' ? r.fusion.forward : r.fusion.backward;
-        const prev = k >= 0 && k < track.length ? track[k] : (prevFrame >= 0 && prevFrame < trial.frames ? pos(r.marker, prevFrame) : null);
+        const donorAt = close ? prev : hp;   // in the close-up, the donor's velocity is drawn where the marker was
+        if (donorAt) {
+          sc?.arrow('donorArrow', donorAt, h.velocity.map((v) => v * vScale), C.donor, close ? 2.6 : 2.2);   // wider than the marker's, which may lie on it
+          count('donorArrow');
+        }
         if (prev) {
           sc?.point('previous', prev, C.predicted, 6, { opacity: 0.6 });
-          sc?.arrow('markerArrow', prev, vi.map((v) => v * vScale), C.predicted);
+          sc?.label('one frame before', prev, C.predicted, -16);
+          sc?.arrow('markerArrow', prev, vi.map((v) => v * vScale), C.predicted, close ? 1.3 : 2.2);
           count('markerArrow');
         }
         sc?.point('predicted', h.predicted, C.predicted, 9);
@@ -532,7 +545,7 @@ export function createLesson({ createWorker, demo, host = document.body, standal
       const bars = [];
       for (const j of d.reconstruction) {
         const colour = colourOf(j.marker);
-        sc?.shell('sphere', j.position, j.mean, colour, { opacity: close ? 0.16 : 0.10, wire: !close, towards: d.estimate, cap: radius });
+        sc?.shell('sphere', j.position, j.mean, colour, { opacity: close ? 0.16 : 0.10, wire: !close, towards: d.estimate, cap: close ? 0.6 * radius : 0.3 * radius });
         sc?.point('reconstruction', j.position, colour, 9);
         sc?.point('projection', j.projection, colour, 6);
         sc?.rod('projectionLine', d.estimate, j.projection, colour, 0.8);
@@ -625,7 +638,7 @@ export function createLesson({ createWorker, demo, host = document.body, standal
       reconNames: d ? d.reconstruction.map((j) => j.label).join(', ') : 'none',
       hasDonor: Boolean(d && d.donor), donor: d && d.donor ? d.donor.label : '',
       ratio: d && d.donor ? `${d.donor.ratioMean.toFixed(2)} ± ${d.donor.ratioSd.toFixed(2)}` : '',
-      truthKnown: Boolean(r.truth), error: state.errorText, weight: wk.toFixed(2), weightForward: (1 - wk).toFixed(2),
+      truthKnown: Boolean(r.truth), close, error: state.errorText, weight: wk.toFixed(2), weightForward: (1 - wk).toFixed(2),
     });
     state.text = { title: t.title, refs: t.refs };
     textBox.replaceChildren(el('h2', {}, `${step}. ${t.title} `, el('span', { className: 'refs', textContent: t.refs })), ...t.paragraphs.map((p) => el('p', { textContent: p })));

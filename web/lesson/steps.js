@@ -28,7 +28,7 @@ export function stepText(step, f) {
     case 2: return {
       title: 'Principle 1: keep the distances', refs: 'Eq. 5',
       paragraphs: [
-        `For each marker j of R_i(f), the distances d_ij over the frames before this one have a mean μ and a standard deviation σ. The filler wants the new distance to be as typical as possible.`,
+        `For each marker j of R_i(f), the distances d_ij over the frames this pass has been through (before this one going forwards, after it going backwards) have a mean μ and a standard deviation σ. The filler wants the new distance to be as typical as possible.`,
         'It minimises the probability P(−z ≤ Z ≤ z) with z = (d_ij − μ)/σ (Eq. 5): the shaded area under each normal curve. The area is zero when the distance equals its mean, and grows as the estimate moves away.',
         `The translucent shells around each marker lie at μ − σ and μ + σ: the estimate should sit between them for every j at once. Shown for the ${f.direction} pass, whose estimate is the orange point.`,
       ],
@@ -36,9 +36,9 @@ export function stepText(step, f) {
     case 3: return {
       title: 'Principle 2: move like a partner', refs: 'Eqs. 6–8',
       paragraphs: f.hasDonor ? [
-        `Among R_i(f), the donor h is the marker whose speed is the steadiest multiple of ${f.label}'s speed (the lowest σ of the ratio ‖v_i‖/‖v_h‖ over the frames before). Here h = ${f.donor}; the ratio is ${f.ratio}.`,
+        `Among R_i(f), the donor h is the marker whose speed is the steadiest multiple of ${f.label}'s speed (the lowest σ of the ratio ‖v_i‖/‖v_h‖ over the frames this pass has been through). Here h = ${f.donor}; the ratio is ${f.ratio}.`,
         `The donor's velocity (yellow arrow) times the mean ratio gives ${f.label}'s velocity (Eq. 6, violet arrow). One frame of that motion from where the pass had the marker one frame before gives the predicted point pp_i (Eq. 7, violet point).`,
-        'The filler pulls the estimate towards pp_i, less firmly when the ratio varies a lot: Eq. 8 divides the distance d_ipp by ‖v_h‖ · σ · dt. Arrows are drawn as the distance covered in 0.1 s.',
+        `The filler pulls the estimate towards pp_i, less firmly when the ratio varies a lot: Eq. 8 divides the distance d_ipp by ‖v_h‖ · σ · dt. ${f.close ? 'In this close-up the arrows are one frame of motion, both drawn from where the marker was.' : 'Arrows are drawn as the distance covered in 0.1 s; the close-up shows one frame of it.'}`,
       ] : [
         `At this frame the ${f.direction} pass has no donor for ${f.label} (no marker of R_i(f) with a usable velocity ratio), so principle 2 adds no term here; the other two principles decide.`,
       ],
