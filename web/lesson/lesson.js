@@ -392,9 +392,9 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     // The view is framed on the estimate, wide enough for what this step is about.
     // Close-up (steps 2 and 4 can switch; 4 and 5 start close): millimetres around the estimate, where the
     // shells, the projections and the solver's steps can be told apart; else the body.
-    const close = step === 5 || ((step === 2 || step === 3 || step === 4) && (closeUp[step] ?? step === 4));
+    const close = step === 5 || ((step >= 2 && step <= 6) && (closeUp[step] ?? step === 4));
     state.view = close ? 'close-up' : 'body';
-    viewButton.hidden = !(step === 2 || step === 3 || step === 4) || !d;
+    viewButton.hidden = step === 1 || step === 5 || (step !== 6 && !d);
     viewButton.textContent = close ? 'Show the whole body' : 'Close-up on the estimate';
     const interest = [];
     if (step === 1) for (const a of r.auxiliary) interest.push(pos(a.marker, r.frame));
@@ -407,7 +407,8 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     }
     if (step === 3 && d && d.donor && close) interest.push(d.donor.predicted, previousOf(r, state.direction));
     if (step === 5 && d) interest.push(d.ukf, ...d.iterates, r.truth, state.resolved && state.resolved[state.direction]);
-    if (step === 6) interest.push(...r.fusion.forward, ...r.fusion.backward, ...r.fusion.fused);
+    if (step === 6 && !close) interest.push(...r.fusion.forward, ...r.fusion.backward, ...r.fusion.fused);
+    if (step === 6 && close) interest.push(r.forward && r.forward.estimate, r.backward && r.backward.estimate, r.truth);
     const minRadius = (close ? 8 : step === 6 ? 40 : 150) / mmPerUnit();
     const radius = Math.max(minRadius, 1.2 * Math.max(0, ...interest.filter(Boolean).map((p) => dist(p, shownEstimate))));
     sc?.scaleTo(radius);
@@ -421,7 +422,7 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     count('markers', present.length);
     addLegend(C.markers, 'markers seen at this frame');
     sc?.point('estimate', shownEstimate, C.estimate, 11);
-    sc?.label(step === 1 || step === 6 || !d ? `${r.label} (filled)` : `${r.label} (${state.direction} estimate)`, shownEstimate, C.estimate);
+    sc?.label(step === 1 || step === 6 || !d ? `${r.label} (filled)` : `${r.label} (${state.direction} estimate)`, shownEstimate, C.estimate, step === 5 ? -22 : 0);
     count('estimate');
     addLegend(C.estimate, step === 1 || step === 6 ? `${r.label} where the filler put it` : `${r.label}: the ${state.direction} pass's estimate`);
 
@@ -468,7 +469,7 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     }
     if (step === 2 && d) {
       const items = [];
-      for (const j of d.reconstruction) {
+      for (const [ji, j] of d.reconstruction.entries()) {
         const colour = colourOf(j.marker);
         const near = { towards: d.estimate, cap: close ? 0.6 * radius : 0.3 * radius };
         sc?.shell('shell', j.position, Math.max(0, j.mean - j.sd), colour, { opacity: 0.16, ...near });
@@ -476,7 +477,7 @@ export function createLesson({ createWorker, demo, host = document.body, standal
         count('shell', 2);
         sc?.point('reconstruction', j.position, colour, 9);
         sc?.rod('distance', d.estimate, j.position, colour, 1);
-        sc?.label(j.label, close ? towards(d.estimate, j.position, 0.7 * radius) : j.position, colour);
+        sc?.label(j.label, close ? towards(d.estimate, j.position, (0.45 + 0.1 * (ji % 4)) * radius) : j.position, colour);   // staggered: rods may point alike
         items.push({ name: j.label, colour, mean: j.mean, sd: j.sd, distance: j.distance });
       }
       addLegend(PALETTE[1], 'shells: μ − σ and μ + σ of each distance');
@@ -543,14 +544,14 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     }
     if (step === 4 && d) {
       const bars = [];
-      for (const j of d.reconstruction) {
+      for (const [ji, j] of d.reconstruction.entries()) {
         const colour = colourOf(j.marker);
         sc?.shell('sphere', j.position, j.mean, colour, { opacity: close ? 0.16 : 0.10, wire: !close, towards: d.estimate, cap: close ? 0.6 * radius : 0.3 * radius });
         sc?.point('reconstruction', j.position, colour, 9);
         sc?.point('projection', j.projection, colour, 6);
         sc?.rod('projectionLine', d.estimate, j.projection, colour, 0.8);
         if (close) sc?.rod('direction', d.estimate, j.position, colour, 0.5, { opacity: 0.5 });
-        sc?.label(j.label, close ? towards(d.estimate, j.position, 0.7 * radius) : j.position, colour);
+        sc?.label(j.label, close ? towards(d.estimate, j.position, (0.45 + 0.1 * (ji % 4)) * radius) : j.position, colour);   // staggered: rods may point alike
         count('sphere'); count('projection');
         bars.push({ name: j.label, colour, value: dist(d.estimate, j.projection) * mmPerUnit() });
       }
@@ -560,7 +561,7 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     }
     if (step === 5 && d) {
       sc?.point('ukf', d.ukf, C.ukf, 9);
-      sc?.label('UKF guess', d.ukf, C.ukf, -16);
+      sc?.label('UKF guess', d.ukf, C.ukf, 16);
       count('ukf');
       const path = d.iterates.length ? [...d.iterates, d.estimate] : [d.ukf, d.estimate];
       sc?.polyline('iterates', path, C.path, { radiusMm: 1.2 });
@@ -568,14 +569,14 @@ export function createLesson({ createWorker, demo, host = document.body, standal
       count('iterates', d.iterates.length);
       if (r.truth) {
         sc?.point('truth', r.truth, C.truth, 9);
-        sc?.label('truth', r.truth, C.truth, 16);
+        sc?.label('truth', r.truth, C.truth, 34);
         count('truth');
       }
       const key = state.resolved.key;
       const mine = state.resolved[state.direction];
       if (key !== '123' && mine) {
         sc?.point('resolved', mine, C.resolved, 9);
-        sc?.label(`principles ${key.split('').join('+') || 'none'}`, mine, C.resolved);
+        sc?.label(`principles ${key.split('').join('+')}`, mine, C.resolved, -44);
         count('resolved');
       }
       for (const p of ['p1', 'p2', 'p3']) toggles[p].checked = state.principles[p];
@@ -602,10 +603,10 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     }
     if (step === 6) {
       const fwd = r.fusion.forward.filter(Boolean), bwd = r.fusion.backward.filter(Boolean);
-      if (fwd.length) { sc?.polyline('forwardPath', fwd, C.forward); count('forwardPath', fwd.length); addLegend(C.forward, 'forward pass'); }
-      if (bwd.length) { sc?.polyline('backwardPath', bwd, C.backward); count('backwardPath', bwd.length); addLegend(C.backward, 'backward pass'); }
+      if (fwd.length) { sc?.polyline('forwardPath', fwd, C.forward, { radiusMm: 1.2 }); count('forwardPath', fwd.length); addLegend(C.forward, 'forward pass'); }
+      if (bwd.length) { sc?.polyline('backwardPath', bwd, C.backward, { radiusMm: 1.2 }); count('backwardPath', bwd.length); addLegend(C.backward, 'backward pass'); }
       const fused = r.fusion.fused.filter(Boolean);   // null where neither pass estimated the frame
-      sc?.polyline('fusedPath', fused, C.estimate);
+      sc?.polyline('fusedPath', fused, C.estimate, { radiusMm: 2.4, opacity: 0.85 });
       count('fusedPath', fused.length);
       addLegend(C.estimate, 'fused (written into the trial)');
       const truthPath = trial.truthPoints ? r.fusion.frames.map((f) => pos(r.marker, f, trial.truthPoints)).filter(Boolean) : [];
