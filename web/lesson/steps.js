@@ -30,7 +30,7 @@ export function stepText(step, f) {
       paragraphs: [
         `For each marker j of R_i(f), the distances d_ij over the frames this pass has been through (before this one going forwards, after it going backwards) have a mean μ and a standard deviation σ. The filler wants the new distance to be as typical as possible.`,
         'It minimises the probability P(−z ≤ Z ≤ z) with z = (d_ij − μ)/σ (Eq. 5): the shaded area under each normal curve. The area is zero when the distance equals its mean, and grows as the estimate moves away.',
-        `The translucent shells around each marker lie at μ − σ and μ + σ: the estimate should sit between them for every j at once. Shown for the ${f.direction} pass, whose estimate is the orange point.`,
+        `The translucent shells around each marker lie at μ − σ and μ + σ (drawn where they pass the estimate): the estimate should sit between them for every j at once. σ is often a millimetre or less, so the close-up shows the pairs apart. Shown for the ${f.direction} pass, whose estimate is the orange point.`,
       ],
     };
     case 3: return {
@@ -46,7 +46,7 @@ export function stepText(step, f) {
     case 4: return {
       title: 'Principle 3: the spheres', refs: 'Eq. 9',
       paragraphs: [
-        'Each marker j of R_i(f) defines a sphere around it whose radius is the distance ' + `${f.label} usually keeps from it.`,
+        `Each marker j of R_i(f) defines a sphere around it whose radius is the distance ${f.label} usually keeps from it (μ); the view shows the part of each sphere near the estimate.`,
         'The point of each sphere nearest to the estimate is its projection p_sij (small points). The filler minimises the distance d_ips from the estimate to each projection, divided by the sphere\'s radius (Eq. 9), so larger spheres pull less hard.',
         'The estimate ends up where the spheres (nearly) meet. The chart gives each projection\'s distance from the estimate.',
       ],
