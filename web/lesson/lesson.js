@@ -508,7 +508,7 @@ export function createLesson({ createWorker, demo, host = document.body, standal
         }
         if (prev) {
           sc?.point('previous', prev, C.predicted, 6, { opacity: 0.6 });
-          sc?.label('one frame before', prev, C.predicted, -16);
+          if (close) sc?.label('one frame before', prev, C.predicted, -16);
           sc?.arrow('markerArrow', prev, vi.map((v) => v * vScale), C.predicted, close ? 1.3 : 2.2);
           count('markerArrow');
         }
@@ -639,7 +639,8 @@ export function createLesson({ createWorker, demo, host = document.body, standal
       reconNames: d ? d.reconstruction.map((j) => j.label).join(', ') : 'none',
       hasDonor: Boolean(d && d.donor), donor: d && d.donor ? d.donor.label : '',
       ratio: d && d.donor ? `${d.donor.ratioMean.toFixed(2)} ± ${d.donor.ratioSd.toFixed(2)}` : '',
-      truthKnown: Boolean(r.truth), close, error: state.errorText, weight: wk.toFixed(2), weightForward: (1 - wk).toFixed(2),
+      truthKnown: Boolean(r.truth), close, only: r.forward && r.backward ? null : r.forward ? 'forward' : 'backward',
+      edge: r.gap.first === 0 ? 'first' : r.gap.last === trial.frames - 1 ? 'last' : null, error: state.errorText, weight: wk.toFixed(2), weightForward: (1 - wk).toFixed(2),
     });
     state.text = { title: t.title, refs: t.refs };
     textBox.replaceChildren(el('h2', {}, `${step}. ${t.title} `, el('span', { className: 'refs', textContent: t.refs })), ...t.paragraphs.map((p) => el('p', { textContent: p })));

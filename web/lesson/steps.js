@@ -61,7 +61,10 @@ export function stepText(step, f) {
     };
     case 6: return {
       title: 'Both directions', refs: '§3.3, §4.3',
-      paragraphs: [
+      paragraphs: f.only ? [
+        `The filler normally runs through the trial twice, forwards and backwards, and blends the two estimates across a gap with sigmoid weights. ${f.edge ? `This gap touches the ${f.edge} frame, so only the ${f.only} pass reaches it (§3.3: a pass starts from complete frames on the other side).` : `Here only the ${f.only} pass fills this gap (the option bidirectional is off, or the other pass could not reach it).`}`,
+        `Its estimate is written as it is: the ${f.only} weight is 1 in every frame of the gap, and the orange fused path is the ${f.only} pass itself.`,
+      ] : [
         'The filler runs through the trial twice: forwards (blue) from the frames before the gap, and backwards (red) from the frames after it. Each pass is surest where it enters the gap and less sure the further in it gets.',
         'The two estimates are blended with sigmoid weights: near the start of the gap the forward estimate counts most, near the end the backward one. The orange path is the blend that is written into the trial.',
         `At frame ${f.frame} the backward estimate has weight ${f.weight}, the forward one ${f.weightForward}.${f.truthKnown ? ' The translucent green path is the truth.' : ''}`,
