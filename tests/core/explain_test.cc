@@ -8,6 +8,9 @@
 
 #include "gapfill/error.h"
 #include "gapfill/fill.h"
+#include "fill/auxiliary_markers.h"
+#include "fill/frame_problem.h"
+#include "fill/passes.h"
 #include "body_trial.h"
 #include "synthetic.h"
 #include "gtest/gtest.h"
@@ -61,7 +64,7 @@ TEST(Explain, EstimateAndFusionAreWhatFillWrites) {
   }
 }
 
-TEST(Explain, EstimateIsFillsAlsoForJointProblemsAndEdgeGapsOfAWalkingFigure) {
+TEST(Explain, EstimateIsWhatFillWritesAlsoInJointProblemsAndEdgeGaps) {
   Trial t = testing::BodyTrial(240);
   // Neighbours missing together (joint problems under condition 2), and a gap at the start (backward only).
   for (std::size_t m : {0u, 1u, 2u}) testing::RemoveSamples(t, m, 80, 140);
@@ -138,14 +141,15 @@ TEST(Explain, SwitchingPrinciplesOffChangesTheEstimateAsReturned) {
   }
   // Principle 2 alone is minimised at pp_i itself (its residual vanishes there only).
   EXPECT_LT(Norm(*p.subsets[2], p.donor->predicted), 1e-6);
-  // Principle 3 alone puts the marker on the spheres, in the least-squares sense: every sphere residual small.
-  // Principle 1 or 3 alone satisfy the distances better than the full estimate does (principle 2 pulls away).
+  // The distance principles without principle 2 fit the distances better than the full estimate (which principle
+  // 2 pulls towards pp_i), and principle 2's residual is larger there.
   auto distance_misfit = [&](const Point3& x) {
     double s = 0.0;
     for (const auto& d : p.reconstruction) s += std::pow(Norm(x, d.position) - d.mean, 2);
     return s;
   };
   EXPECT_LT(distance_misfit(*p.subsets[5]), distance_misfit(p.estimate));
+  EXPECT_GT(Norm(*p.subsets[5], p.donor->predicted), Norm(p.estimate, p.donor->predicted));
   // The filled marker is within a millimetre of the truth, and the error is reported when the truth is passed.
   const Explanation with_truth = Explain(g.trial, 2, 130, FillOptions{}, nullptr, At(g.truth, 130, 2));
   ASSERT_TRUE(with_truth.error_mm);
@@ -203,6 +207,58 @@ TEST(Explain, ExplainsTheDemoWalkerWhereverItIsFilledIncludingWonSecondStarts) {
   }
   EXPECT_GT(explained, 40);
   EXPECT_GT(won, 0) << "the walker's wrist gaps should need the second start somewhere";
+}
+
+// The probe only looks: a probed pass writes the same bits everywhere, and the record is the problem it solved.
+TEST(Explain, ProbedPassIsBitIdenticalToTheUnprobedOne) {
+  Trial t = testing::BodyTrial(200);
+  for (std::size_t m : {0u, 1u, 2u}) testing::RemoveSamples(t, m, 60, 120);
+  const auto aux = gomes::FindAuxiliaryMarkers(t, 6, 30.0);
+  gomes::UkfSettings ukf;
+  gomes::PassSettings settings;
+  ukf.dt = settings.dt = 1.0 / t.rate;
+  for (auto direction : {gomes::Direction::kForward, gomes::Direction::kBackward}) {
+    gomes::SharedGain gain(ukf);
+    Progress progress;
+    gomes::PassResult plain, probed;
+    gomes::PassProbe probe;
+    probe.frame = 90;
+    probe.marker = 1;
+    const std::size_t stop = direction == gomes::Direction::kForward ? 199 : 0;
+    ASSERT_TRUE(gomes::RunPass(t, aux, direction, stop, settings, gain, progress, "pass", 0, 1, plain));
+    ASSERT_TRUE(gomes::RunPass(t, aux, direction, stop, settings, gain, progress, "pass", 0, 1, probed, &probe));
+    EXPECT_EQ(plain.xyz, probed.xyz);
+    EXPECT_EQ(plain.estimated, probed.estimated);
+    ASSERT_TRUE(probe.reached);
+    EXPECT_EQ(probe.group[probe.variable], 1u);
+    EXPECT_EQ(probe.distance_markers.size(), probe.problem.distances.size());
+    EXPECT_EQ(probe.donors.size(), probe.problem.motions.size());
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(probe.solution[3 * probe.variable + k], plain.xyz[3 * t.sample(90, 1) + k]);
+  }
+}
+
+// A principle switched off keeps its blocks, at 0; the others are unchanged.
+TEST(Explain, PrincipleSwitchesZeroTheirOwnBlocksOnly) {
+  gomes::FrameProblem p;
+  p.variables = 1;
+  gomes::PointRef j;
+  j.position = Eigen::Vector3d(100, 0, 0);
+  p.distances.push_back({0, j, 90.0, 2.0});
+  p.motions.push_back({0, Eigen::Vector3d(1, 2, 3), 1.5});
+  const double x[3] = {5, 6, 7};
+  std::vector<double> all(5), some(5);
+  p.RawResiduals(x, all.data(), nullptr);
+  for (int mask = 0; mask < 8; ++mask) {
+    gomes::FrameProblem q = p;
+    q.principle1 = mask & 1;
+    q.principle2 = mask & 2;
+    q.principle3 = mask & 4;
+    q.RawResiduals(x, some.data(), nullptr);
+    EXPECT_EQ(some[0], q.principle1 ? all[0] : 0.0) << mask;
+    EXPECT_EQ(some[1], q.principle3 ? all[1] : 0.0) << mask;
+    for (int k = 2; k < 5; ++k) EXPECT_EQ(some[k], q.principle2 ? all[k] : 0.0) << mask;
+  }
+  for (double r : all) EXPECT_NE(r, 0.0);
 }
 
 TEST(Explain, RefusesSamplesThatAreNotFilledWithClearMessages) {
