@@ -178,13 +178,14 @@ TEST(Explain, ListsTheAuxiliaryMarkersSteadiestFirstAndTheUkfGuess) {
 }
 
 // The page's demo trial (gapfill-synth --gaps: the walker with occlusion gaps, seed 1), every gap at several frames:
-// the estimate is Fill()'s, and where the second start won, the path shown is the one that won.
-TEST(Explain, ExplainsTheDemoWalkerWhereverItIsFilledIncludingWonSecondStarts) {
+// the estimate is Fill()'s, and the path shown ends there (natively, a few of these frames take the second start;
+// the walker's last bits differ under WASM, so the test below makes one for certain).
+TEST(Explain, ExplainsTheDemoWalkerWhereverItIsFilled) {
   synth::WalkerOptions o;
   Trial t = synth::MakeWalker(o);
   synth::AddOcclusionGaps(t, o.seed);
   const FillResult filled = Fill(t, FillOptions{});
-  int won = 0, explained = 0;
+  int explained = 0;
   for (const Gap& g : FindGaps(t)) {
     std::vector<std::size_t> frames;  // every eighth frame of the gap, and its last
     for (std::size_t f = g.first; f <= g.last; f += 8) frames.push_back(f);
@@ -201,12 +202,41 @@ TEST(Explain, ExplainsTheDemoWalkerWhereverItIsFilledIncludingWonSecondStarts) {
         ASSERT_TRUE(p.subsets[7]);
         EXPECT_EQ(*p.subsets[7], p.estimate);
         EXPECT_TRUE(p.second_start_tried || !p.second_start_won);
-        won += p.second_start_won;
       }
     }
   }
   EXPECT_GT(explained, 40);
-  EXPECT_GT(won, 0) << "the walker's wrist gaps should need the second start somewhere";
+}
+
+// A start 3σ beyond every distance, held there by principle 2: the second start wins, and the trace is its path
+// (the distance-only solve from the start, then the full problem) ending at the result.
+TEST(Explain, AWinningSecondStartGivesItsOwnPathAsTheIterates) {
+  gomes::FrameProblem p;
+  p.variables = 1;
+  for (const Eigen::Vector3d& c : {Eigen::Vector3d(100, 0, 0), Eigen::Vector3d(-100, 0, 0), Eigen::Vector3d(0, 100, 0),
+                                   Eigen::Vector3d(0, -100, 0)}) {
+    gomes::PointRef j;
+    j.position = c;
+    p.distances.push_back({0, j, 100.0, 1.0});  // the spheres meet at the origin
+  }
+  p.motions.push_back({0, Eigen::Vector3d(30, 0, 0), 1.0});
+  gomes::FrameSolver solver;
+  gomes::FrameProblem workspace;
+  std::vector<double> scratch;
+  gomes::SolveTrace trace;
+  Eigen::VectorXd x = Eigen::Vector3d(30, 0, 0), plain = x;
+  gomes::SolveFrameProblem(solver, p, x, workspace, scratch, &trace);
+  EXPECT_TRUE(trace.second_start_tried);
+  EXPECT_TRUE(trace.second_start_won);
+  EXPECT_LT(x.norm(), 30.0);  // pulled off pp_i towards the spheres' meeting point
+  ASSERT_GE(trace.iterates.size(), 2u);
+  EXPECT_EQ(trace.iterates.front(), Eigen::VectorXd(Eigen::Vector3d(30, 0, 0)));
+  EXPECT_EQ(trace.iterates.back(), x);
+  EXPECT_LT(trace.final_cost, trace.initial_cost);
+  EXPECT_EQ(solver.iterates, nullptr);  // the solver is left as it was
+  // Without a trace the result is the same bits.
+  gomes::SolveFrameProblem(solver, p, plain, workspace, scratch, nullptr);
+  EXPECT_EQ(plain, x);
 }
 
 // The probe only looks: a probed pass writes the same bits everywhere, and the record is the problem it solved.

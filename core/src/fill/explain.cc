@@ -4,6 +4,7 @@
 // needed as such: the statistics of A_i's distances, the sphere projections and the velocity in units/s.
 #include "gapfill/explain.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -23,14 +24,18 @@ std::string Sample(const Trial& trial, std::size_t marker, std::size_t frame) {
 }
 
 // A_i with the mean and population SD of d_ij over the frames of `source` where both markers are present: the
-// statistics FindAuxiliaryMarkers ranked them by (§3.1.1).
+// statistics FindAuxiliaryMarkers ranked them by (§3.1.1), with its arithmetic (lower index first, the same sum and
+// Welford order), so that the SDs come out in the order it chose, near-ties of a rigid cluster included.
 std::vector<ExplainedAuxiliary> AuxiliaryOf(const Trial& source, std::size_t i, const std::vector<std::size_t>& aux) {
   std::vector<ExplainedAuxiliary> out;
   for (std::size_t j : aux) {
     double n = 0.0, mean = 0.0, m2 = 0.0;  // Welford
     for (std::size_t f = 0; f < source.frames; ++f) {
       if (!source.present(f, i) || !source.present(f, j)) continue;
-      const double d = (ToVector(source.at(f, i)) - ToVector(source.at(f, j))).norm();  // d_ij(f)
+      const double* a = source.at(f, std::min(i, j));
+      const double* b = source.at(f, std::max(i, j));
+      const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+      const double d = std::sqrt(dx * dx + dy * dy + dz * dz);  // d_ij(f)
       n += 1.0;
       const double delta = d - mean;
       mean += delta / n;
