@@ -593,5 +593,6 @@ window.gapfill = {
   get states() { return states; },
   showLoaded(reply) { stop(); state.source = 'test hook'; applyLoaded(reply); },
   selectMarker, setFrame, play, stop,
+  fillOptions,
   fill: runFill, undo: runUndo, download, evaluate: runEvaluate, cancel: () => bridge.cancel(),
 };

@@ -24,9 +24,10 @@ export function renderOptions(container, options, method) {
     const id = `opt-${o.name}`;
     let input;
     if (o.type === 'bool') input = el('input', { type: 'checkbox', id, checked: asBool(o.default) });
-    else if (o.type === 'int' || o.type === 'unsigned' || o.type === 'double') input = el('input', { type: 'number', id, value: String(o.default ?? ''), step: o.type === 'double' ? 'any' : '1' });
-    if (o.type === 'unsigned') input.min = '0';
-    else input = el('input', { type: 'text', id, value: String(o.default ?? '') });
+    else if (o.type === 'int' || o.type === 'unsigned' || o.type === 'double') {
+      input = el('input', { type: 'number', id, value: String(o.default ?? ''), step: o.type === 'double' ? 'any' : '1' });
+      if (o.type === 'unsigned') input.min = '0';
+    } else input = el('input', { type: 'text', id, value: String(o.default ?? '') });
     input.dataset.option = o.name;
     container.append(el('div', { className: 'option' },
       el('label', { htmlFor: id, textContent: o.name.replace(/_/g, ' ') }), input,
