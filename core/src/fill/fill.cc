@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "gapfill/error.h"
+#include "guarded_fill.h"
 
 namespace gapfill {
 namespace {
@@ -58,14 +59,21 @@ Progress Progress::Sub(double begin, double end) {
   return p;
 }
 
-FillResult Fill(const Trial& input, const FillOptions& options, const ProgressFn& progress_fn,
-                const Trial* calibration) {
+void CheckFillRequest(const Trial& input, const FillOptions& options, const Trial* calibration) {
   const auto errors = ValidateOptions(options);
   if (!errors.empty()) throw Error(ErrorKind::kInvalidOptions, Join(errors, "; "));
   if (calibration && calibration->labels != input.labels)
     throw Error(ErrorKind::kInvalidOptions, "calibration trial: its marker labels differ from the trial's");
-  const MethodInfo* method = FindMethod(options.method);
+}
 
+FillResult Fill(const Trial& input, const FillOptions& options, const ProgressFn& progress_fn,
+                const Trial* calibration) {
+  CheckFillRequest(input, options, calibration);
+  return GuardedFill(input, options, progress_fn, calibration, FindMethod(options.method)->run);
+}
+
+FillResult GuardedFill(const Trial& input, const FillOptions& options, const ProgressFn& progress_fn,
+                       const Trial* calibration, const FillMethod& run) {
   const double start = NowMs();
   FillResult result{input, {}};
   Trial& out = result.trial;
@@ -78,7 +86,7 @@ FillResult Fill(const Trial& input, const FillOptions& options, const ProgressFn
   std::vector<double> estimates(gaps.size(), std::numeric_limits<double>::quiet_NaN());
   Progress progress(progress_fn);
   MethodContext context{options, calibration, gaps, reasons, chosen, estimates, report.notes, progress};
-  if (!gaps.empty()) method->run(out, context);
+  if (!gaps.empty()) run(out, context);
   if (progress.cancelled()) {
     result.trial = input;
     report = FillReport{};

@@ -12,13 +12,18 @@ namespace gapfill {
 namespace gomes {
 
 Plan MakePlan(const Trial& trial, const FillOptions& o, const Trial* calibration, const std::vector<Gap>& gaps) {
-  Plan plan;
-  plan.frames = trial.frames;
-  plan.bidirectional = o.bidirectional;
+  Plan plan = PlanPasses(trial, o, gaps);
   // A_i, from the calibration trial when there is one (§3.1.1, §4.3), else from the trial itself. d_thr is in mm.
   const Trial& source = calibration ? *calibration : trial;
   plan.aux = FindAuxiliaryMarkers(source, static_cast<std::size_t>(o.max_auxiliary_markers),
                                   o.auxiliary_distance_sd_mm / MillimetresPerUnit(source.units));
+  return plan;
+}
+
+Plan PlanPasses(const Trial& trial, const FillOptions& o, const std::vector<Gap>& gaps) {
+  Plan plan;
+  plan.frames = trial.frames;
+  plan.bidirectional = o.bidirectional;
   plan.backward_stop = trial.frames - 1;
   for (const Gap& g : gaps) {
     if (plan.ForwardReaches(g)) {
@@ -43,6 +48,15 @@ Plan MakePlan(const Trial& trial, const FillOptions& o, const Trial* calibration
 
 bool Fuse(Trial& trial, const Plan& plan, const std::vector<Gap>& gaps, const PassResult* fwd,
           const PassResult* bwd, double fusion_steepness, Progress& progress) {
+  auto lookup = [](const PassResult& r) -> PassLookup {
+    return [&r](std::size_t s) { return r.estimated[s] ? &r.xyz[3 * s] : nullptr; };
+  };
+  const PassLookup f = fwd ? lookup(*fwd) : PassLookup(), b = bwd ? lookup(*bwd) : PassLookup();
+  return FuseLookups(trial, plan, gaps, fwd ? &f : nullptr, bwd ? &b : nullptr, fusion_steepness, progress);
+}
+
+bool FuseLookups(Trial& trial, const Plan& plan, const std::vector<Gap>& gaps, const PassLookup* fwd,
+                 const PassLookup* bwd, double fusion_steepness, Progress& progress) {
   // Fusion (§4.3): more weight to the forward estimate at a gap's start, to the backward one at its end.
   const std::size_t n = trial.markers();
   for (std::size_t gi = 0; gi < gaps.size(); ++gi) {
@@ -53,12 +67,14 @@ bool Fuse(Trial& trial, const Plan& plan, const std::vector<Gap>& gaps, const Pa
     if (!use_f && !use_b) continue;  // no valid sample at all: Fill() reports it
     for (std::size_t f = g.first; f <= g.last; ++f) {
       const std::size_t s = f * n + g.marker;
-      const bool has_f = use_f && fwd->estimated[s], has_b = use_b && bwd->estimated[s];
+      const double* ef = use_f ? (*fwd)(s) : nullptr;
+      const double* eb = use_b ? (*bwd)(s) : nullptr;
+      const bool has_f = ef != nullptr, has_b = eb != nullptr;
       if (!has_f && !has_b) continue;
       const double w = has_f && has_b ? BackwardWeight(f, g, fusion_steepness) : has_b ? 1.0 : 0.0;
       double* out = trial.at(f, g.marker);
       for (int k = 0; k < 3; ++k) {
-        const double a = has_f ? fwd->xyz[3 * s + k] : 0.0, b = has_b ? bwd->xyz[3 * s + k] : 0.0;
+        const double a = has_f ? ef[k] : 0.0, b = has_b ? eb[k] : 0.0;
         out[k] = w == 0.0 ? a : w == 1.0 ? b : (1.0 - w) * a + w * b;
       }
       trial.state[s] = SampleState::kFilled;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "gapfill/fill.h"
@@ -34,10 +35,20 @@ struct Plan {
 // The plan for filling `gaps` (FindGaps(trial)) of `trial` with `options`; `calibration` (or null) gives A_i.
 Plan MakePlan(const Trial& trial, const FillOptions& options, const Trial* calibration, const std::vector<Gap>& gaps);
 
+// The plan without A_i (aux left empty): which passes the gaps need, how far, the UKF and pass settings. What
+// split fills need to decide the passes and to fuse them, without the cost of §3.1.1.
+Plan PlanPasses(const Trial& trial, const FillOptions& options, const std::vector<Gap>& gaps);
+
 // Writes the fused estimate of every gap sample that a pass estimated into `trial` (state kFilled): the forward
 // estimate alone, the backward alone, or, where both exist, (1 − w)·forward + w·backward with w = BackwardWeight.
 // A pass that did not run is null. Calls progress.Update over [0.95, 1] and returns false when that asks to stop.
 bool Fuse(Trial& trial, const Plan& plan, const std::vector<Gap>& gaps, const PassResult* forward,
           const PassResult* backward, double fusion_steepness, Progress& progress);
+
+// What Fuse reads of one pass: the 3 coordinates it estimated for sample s (f · markers + m), or null where it
+// estimated none. Fuse with PassResults reads them through this; split fills read compact estimates.
+using PassLookup = std::function<const double*(std::size_t sample)>;
+bool FuseLookups(Trial& trial, const Plan& plan, const std::vector<Gap>& gaps, const PassLookup* forward,
+                 const PassLookup* backward, double fusion_steepness, Progress& progress);
 
 }  // namespace gapfill::gomes
