@@ -13,6 +13,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstdint>
 #include <limits>
 #include <new>
@@ -27,6 +29,7 @@
 #include "gapfill/trial.h"
 #include "gapfill/knockout.h"
 #include "gapfill/metrics.h"
+#include "gapfill/split_fill.h"
 
 namespace {
 
@@ -536,6 +539,97 @@ val EvaluateMethods(const val& spec, const val& progress) {
   });
 }
 
+// ---- split fills: gomes2021's two passes in two workers (split_fill.h) ----------------------------------------
+// Passes and fusion run on `base` (the trial as loaded, or as knocked out), as fill() does by default. A pass
+// crosses as {direction, frames, markers, fingerprint (16 hex digits: a JS number cannot hold 64 bits),
+// samples: Uint32Array (f · markers + m, ascending), xyz: Float64Array (3 per sample), cancelled, seconds}.
+
+gapfill::PassDirection DirectionFrom(const std::string& name, const std::string& where) {
+  if (name == "forward") return gapfill::PassDirection::kForward;
+  if (name == "backward") return gapfill::PassDirection::kBackward;
+  throw gapfill::Error(gapfill::ErrorKind::kInvalidOptions,
+                       where + "direction = " + name + ": must be 'forward' or 'backward'");
+}
+
+// → {forward, backward}: which passes fill(options) would run on `base`.
+val PassesNeeded(const val& options) {
+  return Guard([&] {
+    const gapfill::FillOptions o = OptionsFrom(options);
+    const Session& s = TheSession();
+    if (!s.base) NothingLoaded();
+    const gapfill::SplitPasses p = gapfill::NeededPasses(*s.base, o);
+    val r = val::object();
+    r.set("forward", p.forward);
+    r.set("backward", p.backward);
+    return r;
+  });
+}
+
+// Runs one pass on `base`. → the pass as above, or {error}. The held trials are unchanged.
+val FillPass(const val& options, const std::string& direction, const val& progress) {
+  return Guard([&] {
+    const gapfill::FillOptions o = OptionsFrom(options);
+    const gapfill::PassDirection d = DirectionFrom(direction, "");
+    const Session& s = TheSession();
+    if (!s.base) NothingLoaded();
+    const gapfill::PassEstimates p = gapfill::RunFillPass(*s.base, o, d, ProgressFrom(progress));
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(p.fingerprint));
+    val r = val::object();
+    r.set("direction", std::string(gapfill::PassDirectionName(p.direction)));
+    r.set("frames", p.frames);
+    r.set("markers", p.markers);
+    r.set("fingerprint", std::string(hex));
+    r.set("samples", CopyToJs("Uint32Array", p.samples.data(), p.samples.size()));
+    r.set("xyz", CopyToJs("Float64Array", p.xyz.data(), p.xyz.size()));
+    r.set("cancelled", p.cancelled);
+    r.set("seconds", p.seconds);
+    return r;
+  });
+}
+
+// A pass from JS (as FillPass returns it) back into core's form; `which` names it in messages ("forward").
+gapfill::PassEstimates PassFrom(const val& js, const std::string& which) {
+  const std::string where = "fuse: " + which + ".";
+  auto fail = [&](const std::string& what) {
+    throw gapfill::Error(gapfill::ErrorKind::kInvalidOptions, where + what);
+  };
+  if (js.typeOf().as<std::string>() != "object") fail(" must be a pass (the reply of fillPass) or null");
+  gapfill::PassEstimates p;
+  p.direction = DirectionFrom(val::global("String")(js["direction"]).as<std::string>(), where);
+  p.frames = SizeField(js, "frames", 0);
+  p.markers = SizeField(js, "markers", 0);
+  const std::string hex = val::global("String")(js["fingerprint"]).as<std::string>();
+  if (hex.size() != 16 || hex.find_first_not_of("0123456789abcdef") != std::string::npos)
+    fail("fingerprint = " + hex + ": must be 16 hexadecimal digits");
+  p.fingerprint = std::strtoull(hex.c_str(), nullptr, 16);
+  if (!js["samples"].instanceof(val::global("Uint32Array"))) fail("samples must be a Uint32Array");
+  if (!js["xyz"].instanceof(val::global("Float64Array"))) fail("xyz must be a Float64Array");
+  p.samples = emscripten::convertJSArrayToNumberVector<std::uint32_t>(js["samples"]);
+  p.xyz = emscripten::convertJSArrayToNumberVector<double>(js["xyz"]);
+  p.cancelled = js["cancelled"].isTrue();
+  return p;
+}
+
+// Fuses two passes (either may be null when not needed) into the fill of `base`. → what fill() returns, and the
+// worker then holds the result, as after fill().
+val FusePasses(const val& options, const val& forward, const val& backward, const val& progress, bool float64) {
+  return Guard([&] {
+    const gapfill::FillOptions o = OptionsFrom(options);
+    Session& s = TheSession();
+    if (!s.base) NothingLoaded();
+    std::optional<gapfill::PassEstimates> f, b;
+    if (!forward.isNull() && !forward.isUndefined()) f = PassFrom(forward, "forward");
+    if (!backward.isNull() && !backward.isUndefined()) b = PassFrom(backward, "backward");
+    gapfill::FillResult result =
+        gapfill::FuseFillPasses(*s.base, o, f ? &*f : nullptr, b ? &*b : nullptr, ProgressFrom(progress));
+    if (!result.report.cancelled) s.current = std::move(result.trial);
+    val r = TrialValue(*s.current, float64);
+    r.set("report", ReportValue(result.report, *s.current));
+    return r;
+  });
+}
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(gapfill_core) {
@@ -551,5 +645,8 @@ EMSCRIPTEN_BINDINGS(gapfill_core) {
   function("knockout", &KnockoutTrial);
   function("metrics", &MetricsOfCurrent);
   function("evaluate", &EvaluateMethods);
+  function("passesNeeded", &PassesNeeded);  // split fills (two workers): see wasm/README.md
+  function("fillPass", &FillPass);
+  function("fuse", &FusePasses);
   emscripten::constant("hasEvaluation", true);  // knockout, metrics and evaluate are always built
 }

@@ -44,6 +44,24 @@ export const Request = Object.freeze({
   METRICS: 'metrics',
   /** Reserved for the teaching view (a later issue); answered with an 'unsupported' error for now. */
   EXPLAIN: 'explain',
+  /**
+   * (added, split fills) {type:'passesNeeded', id, options} → Reply.PASS_PLAN: which gomes2021 passes a fill of the
+   * trial as loaded (or knocked out) with these options runs. Two workers help only when both are needed.
+   */
+  PASSES_NEEDED: 'passesNeeded',
+  /**
+   * (added, split fills) {type:'fillPass', id, options, direction:'forward'|'backward'} → zero or more
+   * Reply.PROGRESS, then Reply.PASSED. Runs one pass of gomes2021 on the trial as loaded; the held trial is
+   * unchanged. Two workers that hold the same trial run one direction each, at the same time.
+   */
+  FILL_PASS: 'fillPass',
+  /**
+   * (added, split fills) {type:'fuse', id, options, forward: <a 'passed' reply>|null, backward: ...|null[, float64]}
+   * → zero or more Reply.PROGRESS, then Reply.FILLED, exactly what `fill` with these options answers (bit for bit).
+   * A pass not needed may be null. The worker then holds the result, as after `fill`. Passes of another trial, other
+   * options, the wrong direction or a cancelled pass are refused with an 'invalid options' error naming the pass.
+   */
+  FUSE: 'fuse',
 });
 
 /** Reply types. */
@@ -79,6 +97,14 @@ export const Reply = Object.freeze({
   KNOCKED_OUT: 'knockedOut',
   /** (added) {type:'measured', id, rmsePoseMm, rmseMarkerMm, maxErrorMm, samples, unfilledSamples} */
   MEASURED: 'measured',
+  /** (added) {type:'passPlan', id, forward: bool, backward: bool} */
+  PASS_PLAN: 'passPlan',
+  /**
+   * (added) {type:'passed', id, direction, frames, markers, fingerprint (16 hex digits, of the trial and options),
+   *  samples: Uint32Array (sample indices f * markers + m, ascending: only samples inside gaps), xyz: Float64Array
+   *  (3 per sample, the pass's own estimate in the trial's units), cancelled, seconds}. Send it as it is to `fuse`.
+   */
+  PASSED: 'passed',
   /** {type:'error', id, request (added: the request type), kind: ErrorKind, message} */
   ERROR: 'error',
 });
@@ -102,6 +128,9 @@ export const REPLIES = Object.freeze({
   [Request.KNOCKOUT]: [Reply.KNOCKED_OUT, Reply.ERROR],
   [Request.METRICS]: [Reply.MEASURED, Reply.ERROR],
   [Request.EXPLAIN]: [Reply.ERROR],
+  [Request.PASSES_NEEDED]: [Reply.PASS_PLAN, Reply.ERROR],
+  [Request.FILL_PASS]: [Reply.PROGRESS, Reply.PASSED, Reply.ERROR],
+  [Request.FUSE]: [Reply.PROGRESS, Reply.FILLED, Reply.ERROR],
 });
 
 /** Formats an `export` request may name, and the extension of the suggested file name. */

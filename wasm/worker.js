@@ -103,6 +103,24 @@ export function metrics(core, request) {
   return reply(request, Reply.MEASURED, core.metrics());
 }
 
+// Split fills (two workers): which passes a fill needs, one pass, and the fusion of two passes into a fill.
+export function passesNeeded(core, request) {
+  return reply(request, Reply.PASS_PLAN, core.passesNeeded(request.options ?? {}));
+}
+
+export function fillPass(core, request, post) {
+  post({ type: Reply.PROGRESS, id: request.id, fraction: 0, stage: 'starting' });
+  return reply(request, Reply.PASSED, core.fillPass(request.options ?? {}, String(request.direction),
+                                                    progressPoster(request, post)));
+}
+
+export function fuse(core, request, post) {
+  post({ type: Reply.PROGRESS, id: request.id, fraction: 0, stage: 'starting' });
+  return reply(request, Reply.FILLED, core.fuse(request.options ?? {}, request.forward ?? null,
+                                                request.backward ?? null, progressPoster(request, post),
+                                                Boolean(request.float64)));
+}
+
 const handlers = {
   [Request.INIT]: init,
   [Request.LOAD]: load,
@@ -112,6 +130,9 @@ const handlers = {
   [Request.EVALUATE]: evaluate,
   [Request.KNOCKOUT]: knockout,
   [Request.METRICS]: metrics,
+  [Request.PASSES_NEEDED]: passesNeeded,
+  [Request.FILL_PASS]: fillPass,
+  [Request.FUSE]: fuse,
   [Request.EXPLAIN]: (core, request) =>
     errorReply(request, ErrorKind.UNSUPPORTED, 'explain is reserved for the teaching view and not built yet'),
 };

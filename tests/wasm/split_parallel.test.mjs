@@ -1,0 +1,135 @@
+// Split fills across engines: the forward pass in one module instance (or worker thread), the backward pass in
+// another, fused: bit-identical to one fill (coordinates, states, report). Passes that do not belong together are
+// refused; a pass the trial does not need comes back empty and may be left out.
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import { test, after } from 'node:test';
+
+import { ErrorKind, REPLIES, Reply, Request, transferablesOf } from '../../wasm/protocol.js';
+import { handle } from '../../wasm/worker.js';
+import { splitFill, startNodeWorker } from '../../wasm/node_worker.mjs';
+import { dist, loadCore, sharedFile, skipWithoutShared, straightLinesCsv } from './support.mjs';
+
+const [coreA, coreB, coreC] = await Promise.all([loadCore(), loadCore(), loadCore()]);
+
+// A request through worker.js's functions, checking that each reply is one the protocol allows for it.
+let nextId = 1;
+function run(core, request) {
+  const message = { id: nextId++, ...request };
+  const progress = [];
+  const final = handle(core, message, (m) => progress.push(m));
+  for (const m of [...progress, final]) assert.ok(REPLIES[message.type].includes(m.type), `${message.type} may answer ${m.type}`);
+  return final;
+}
+
+// A generated trial with gaps in the middle, at the start and at the end (bare clone: no shared data needed).
+function generatedCsv() {
+  return straightLinesCsv(300, 6, (f, m) => (m === 1 && f >= 100 && f < 160) || (m === 2 && f >= 130 && f < 200) ||
+                                            (m === 4 && f < 40) || (m === 5 && f >= 270));
+}
+
+function loadAll(cores, name, bytes) {
+  for (const core of cores) assert.equal(run(core, { type: Request.LOAD, name, bytes: bytes.slice() }).type, Reply.LOADED);
+}
+
+// The fill of `core` (alone) and the split fill of a and b must agree bit for bit.
+function assertSameFill(split, whole) {
+  assert.equal(split.type, Reply.FILLED, split.message);
+  assert.equal(whole.type, Reply.FILLED, whole.message);
+  assert.equal(Buffer.compare(Buffer.from(split.points64.buffer), Buffer.from(whole.points64.buffer)), 0, 'coordinates differ');
+  assert.deepEqual(split.states, whole.states);
+  const { seconds: s1, ...a } = split.report;
+  const { seconds: s2, ...b } = whole.report;
+  assert.deepEqual(a, b);
+  assert.deepEqual(split.gaps, whole.gaps);
+}
+
+function splitInModules(a, b, options) {
+  const plan = run(a, { type: Request.PASSES_NEEDED, options });
+  assert.equal(plan.type, Reply.PASS_PLAN, plan.message);
+  const forward = plan.forward ? run(a, { type: Request.FILL_PASS, options, direction: 'forward' }) : null;
+  const backward = plan.backward ? run(b, { type: Request.FILL_PASS, options, direction: 'backward' }) : null;
+  for (const p of [forward, backward]) if (p) assert.equal(p.type, Reply.PASSED, p.message);
+  return { plan, forward, backward, filled: run(a, { type: Request.FUSE, options, forward, backward, float64: true }) };
+}
+
+test('two module instances, one pass each, fused: the same bits as one fill (generated trial, ends included)', () => {
+  loadAll([coreA, coreB, coreC], 'lines.csv', generatedCsv());
+  for (const options of [{ method: 'gomes2021' }, { method: 'gomes2021', bidirectional: false }]) {
+    const { plan, forward, backward, filled } = splitInModules(coreA, coreB, options);
+    assert.deepEqual({ forward: plan.forward, backward: plan.backward }, { forward: true, backward: true });
+    // Compact: only samples inside gaps cross, never a frames × markers × 3 copy.
+    const missing = 60 + 70 + 40 + 30;
+    assert.ok(forward.samples.length <= missing && backward.samples.length <= missing);
+    assert.ok(forward.samples instanceof Uint32Array && forward.xyz instanceof Float64Array);
+    assert.equal(forward.xyz.length, 3 * forward.samples.length);
+    assert.deepEqual(transferablesOf(forward).length, 2);
+    assertSameFill(filled, run(coreC, { type: Request.FILL, options, float64: true }));
+  }
+});
+
+test('a trial that needs one pass only: the other is left out of the fuse', () => {
+  const bytes = straightLinesCsv(200, 5, (f, m) => m === 2 && f >= 50 && f < 90);
+  loadAll([coreA, coreB, coreC], 'one-pass.csv', bytes);
+  const options = { method: 'gomes2021', bidirectional: false };
+  const { plan, backward, filled } = splitInModules(coreA, coreB, options);
+  assert.deepEqual({ forward: plan.forward, backward: plan.backward }, { forward: true, backward: false });
+  assert.equal(backward, null);
+  assertSameFill(filled, run(coreC, { type: Request.FILL, options, float64: true }));
+  const unneeded = run(coreB, { type: Request.FILL_PASS, options, direction: 'backward' });
+  assert.equal(unneeded.samples.length, 0);
+});
+
+test('two module instances agree with one fill on a real trial with its own gaps', (t) => {
+  if (skipWithoutShared(t, 'formats/c3dorg_s01_Eb015pi_intel_int.c3d')) return;
+  loadAll([coreA, coreB, coreC], 'real.c3d', fs.readFileSync(sharedFile('formats/c3dorg_s01_Eb015pi_intel_int.c3d')));
+  const options = { method: 'gomes2021' };
+  assertSameFill(splitInModules(coreA, coreB, options).filled, run(coreC, { type: Request.FILL, options, float64: true }));
+});
+
+test('fuse refuses passes of another trial, the wrong direction, bad arrays, and a method without passes', () => {
+  loadAll([coreA, coreC], 'lines.csv', generatedCsv());
+  loadAll([coreB], 'one-pass.csv', straightLinesCsv(200, 5, (f, m) => m === 2 && f >= 50 && f < 90));
+  const options = { method: 'gomes2021' };
+  const forward = run(coreA, { type: Request.FILL_PASS, options, direction: 'forward' });
+  const otherBackward = run(coreB, { type: Request.FILL_PASS, options, direction: 'backward' });
+  const refused = (request) => {
+    const r = run(coreA, { type: Request.FUSE, options, ...request });
+    assert.equal(r.type, Reply.ERROR);
+    assert.equal(r.kind, ErrorKind.INVALID_OPTIONS);
+    return r.message;
+  };
+  assert.equal(refused({ forward, backward: otherBackward }),
+               'backward pass: it ran on a trial of 200 frames × 5 markers; this one has 300 × 6');
+  assert.equal(refused({ forward, backward: forward }), 'backward pass: the estimates given are of the forward pass');
+  assert.equal(refused({ forward: null, backward: null }), 'forward pass: needed (a gap has a valid sample before it) but not given');
+  assert.equal(refused({ forward: { ...forward, samples: Array.from(forward.samples) }, backward: null }),
+               'fuse: forward.samples must be a Uint32Array');
+  assert.equal(refused({ forward: { ...forward, fingerprint: 'xyz' }, backward: null }),
+               'fuse: forward.fingerprint = xyz: must be 16 hexadecimal digits');
+  const direction = run(coreA, { type: Request.FILL_PASS, options, direction: 'sideways' });
+  assert.equal(direction.message, "direction = sideways: must be 'forward' or 'backward'");
+  const linear = run(coreA, { type: Request.FILL_PASS, options: { method: 'linear' }, direction: 'forward' });
+  assert.equal(linear.message, "split fills run gomes2021's passes; method = linear has none");
+});
+
+// Two real threads (worker_threads), each with its own module instance, as two Web Workers in the page.
+const threads = [];
+after(() => Promise.all(threads.map((w) => w.terminate())));
+
+test('two worker threads fill the knocked-out full-body trial exactly as one fill does', async (t) => {
+  if (skipWithoutShared(t, 'fullbody/hdm05_mm_01-02_03.c3d')) return;
+  const bytes = fs.readFileSync(sharedFile('fullbody/hdm05_mm_01-02_03.c3d'));
+  const [a, b] = await Promise.all([startNodeWorker(dist), startNodeWorker(dist)]);
+  threads.push(a, b);
+  const spec = { length: 240, markers: 6, where: 'middle', seed: 3 };
+  for (const w of [a, b]) {
+    assert.equal((await w.request({ type: Request.LOAD, name: 'hdm05.c3d', bytes: bytes.slice() })).type, Reply.LOADED);
+    assert.equal((await w.request({ type: Request.KNOCKOUT, spec })).type, Reply.KNOCKED_OUT);
+  }
+  const options = { method: 'gomes2021' };
+  const split = await splitFill(a, b, options, { float64: true });
+  const whole = await b.request({ type: Request.FILL, options, float64: true });
+  assertSameFill(split, whole);
+  assert.equal(split.report.samplesFilled, 2 * 240 * 6);
+});
