@@ -3,25 +3,54 @@
 // Requests are queued and sent one at a time (the worker fills synchronously, so it could not interleave them
 // anyway). Each reply carries the id of its request. Cancelling terminates the worker and starts a new one, as
 // Squoosh's worker bridge does: a fill cannot be interrupted from outside any other way. A worker that dies
-// (uncaught error, WebAssembly trap) or answers with an internal error is restarted too. After a restart the
-// bridge reloads the last trial it loaded, so the new worker holds the trial as loaded (a fill is lost).
+// (uncaught error, WebAssembly trap), answers with an internal error, or goes silent during a request that promises
+// progress (a fill: at least every 100 ms; the bridge waits `silenceLimitMs`) is restarted too. After a restart the
+// bridge reloads the last trial it loaded, so the new worker holds the trial as loaded (a fill is lost); the
+// request that was running rejects with an EngineError whose `restarted` is true, so the page can offer a retry.
+//
+// Two workers (when the machine has the cores): a second, helper worker holds the same trial, and a gomes2021 fill
+// that needs both passes runs the forward pass here and the backward pass there at the same time; this worker then
+// fuses them (protocol 'passesNeeded', 'fillPass', 'fuse'), which gives exactly what one 'fill' gives. Other fills,
+// and everything else, go to this worker alone. Cancel stops both.
 
 export class CancelledError extends Error {
   constructor() { super('cancelled'); this.name = 'CancelledError'; this.kind = 'cancelled'; }
 }
 
 // An error reply of the worker as an Error: kind is 'invalid input' | 'invalid options' | 'unsupported' | 'internal'.
+// `restarted`: the worker died or was found broken and was restarted with the trial as loaded (retrying may work).
 export class EngineError extends Error {
-  constructor(kind, message) { super(message); this.name = 'EngineError'; this.kind = kind; }
+  constructor(kind, message, { restarted = false } = {}) {
+    super(message); this.name = 'EngineError'; this.kind = kind; this.restarted = restarted;
+  }
+}
+
+// Requests during which the worker posts progress at least every PROGRESS_INTERVAL_MS (protocol.js): silence means
+// it is dead or hung.
+const TALKATIVE = new Set(['fill', 'fillPass', 'fuse', 'evaluate']);
+
+// Whether to use a helper worker: two or more logical cores (one worker per pass).
+function haveTwoCores() {
+  return typeof navigator !== 'undefined' && Number(navigator.hardwareConcurrency) >= 2;
 }
 
 export class WorkerBridge {
   // createWorker(): a new Worker running the engine. hooks.onRestart(readyReply, loadedReplyOrNull) is called after
   // every restart (a cancel, a crash, an internal error); hooks.onRestartFailed(error) when the new worker does not
   // start.
-  constructor(createWorker, hooks = {}) {
+  // options.parallel: start a helper worker for two-worker fills (default: when the machine has two cores).
+  constructor(createWorker, hooks = {}, { parallel = haveTwoCores() } = {}) {
     this.createWorker = createWorker;
     this.hooks = hooks;
+    this.parallel = parallel;     // two-worker fills allowed (a test may turn it off to compare)
+    this.helper = null;           // the helper worker's own bridge (parallel: false), or null
+    this.helperLoaded = Promise.resolve(false);  // resolves true once the helper holds the last loaded trial
+    this.loads = 0;               // successful loads so far
+    this.cancels = 0;             // cancel() calls so far: a fill started before one must not run after it
+    this.splitFills = 0;          // fills that ran in two workers (for tests and the curious)
+    this.silenceLimitMs = 30000;  // a talkative request with no message for this long: the worker is dead
+    this.lastHeard = 0;
+    this.watchdog = null;
     this.worker = null;
     this.nextId = 1;
     this.current = null;          // {id, type, resolve, reject, onProgress}
@@ -33,8 +62,20 @@ export class WorkerBridge {
     this.restarts = 0;
   }
 
-  // Starts the worker and sends init; resolves with the 'ready' reply.
+  // Starts the worker (and the helper, when parallel) and sends init; resolves with this worker's 'ready' reply.
   start() {
+    if (this.parallel && !this.helper) this.startHelper();
+    return this.startWorker();
+  }
+
+  // A helper that fails to start or to restart is dropped: fills then run in this worker alone.
+  startHelper() {
+    const helper = new WorkerBridge(this.createWorker, { onRestartFailed: () => { if (this.helper === helper) this.helper = null; } }, { parallel: false });
+    this.helper = helper;
+    helper.start().catch(() => { if (this.helper === helper) this.helper = null; });
+  }
+
+  startWorker() {
     try {
       this.worker = this.createWorker();
     } catch (e) {
@@ -63,15 +104,58 @@ export class WorkerBridge {
     });
   }
 
-  // Loads a file; the bridge keeps a copy of the bytes so it can reload the trial into a restarted worker.
+  // Loads a file; the bridge keeps a copy of the bytes so it can reload the trial into a restarted worker. The
+  // helper loads the same bytes after this worker has accepted them (a refused file changes neither).
   async load(name, bytes) {
     const keep = bytes.slice(0);
     const reply = await this.request({ type: 'load', name, bytes }, { transfer: [bytes] });
     this.lastLoad = { name, bytes: keep };
+    this.loads++;
+    this.helperLoaded = this.helper ? this.helper.load(name, keep.slice(0)).then(() => true, () => false) : Promise.resolve(false);
     return reply;
   }
 
-  fill(options, onProgress) { return this.request({ type: 'fill', options }, { onProgress }); }
+  // Fills the trial as loaded. A gomes2021 fill that needs both passes runs them in two workers when it can.
+  fill(options, onProgress) {
+    if (!this.parallel || !this.helper || (options && options.method) !== 'gomes2021') {
+      return this.request({ type: 'fill', options }, { onProgress });
+    }
+    return this.fillInTwo(options, onProgress, this.cancels, this.loads);
+  }
+
+  async fillInTwo(options, onProgress, cancels, loads) {
+    const stillWanted = () => { if (this.cancels !== cancels) throw new CancelledError(); };
+    const plan = this.request({ type: 'passesNeeded', options });  // queued now, in order with what follows
+    plan.catch(() => {});  // awaited below; a cancel may reject it before then
+    const helper = this.helper;
+    const helperReady = helper && (await this.helperLoaded) && this.loads === loads && this.helper === helper;
+    const needs = await plan;
+    stillWanted();
+    if (!helperReady || !needs.forward || !needs.backward) return this.request({ type: 'fill', options }, { onProgress });
+    this.splitFills++;
+    const done = { forward: 0, backward: 0 };
+    const passProgress = (which) => (fraction) => {
+      done[which] = fraction;
+      if (onProgress) onProgress(0.95 * (done.forward + done.backward) / 2, 'forward and backward passes (two workers)');
+    };
+    const passes = [
+      this.request({ type: 'fillPass', options, direction: 'forward' }, { onProgress: passProgress('forward') }),
+      helper.request({ type: 'fillPass', options, direction: 'backward' }, { onProgress: passProgress('backward') }),
+    ];
+    let forward, backward;
+    try {
+      [forward, backward] = await Promise.all(passes);
+    } catch (e) {
+      for (const p of passes) p.catch(() => {});  // the other pass's outcome no longer matters
+      throw e;
+    }
+    stillWanted();
+    const transfer = [forward.samples.buffer, forward.xyz.buffer, backward.samples.buffer, backward.xyz.buffer];
+    return this.request({ type: 'fuse', options, forward, backward }, {
+      transfer, onProgress: onProgress ? (fraction, stage) => onProgress(0.95 + 0.05 * fraction, stage) : null,
+    });
+  }
+
   undo() { return this.request({ type: 'undo' }); }
   exportAs(format) { return this.request({ type: 'export', format }); }
   evaluate(spec, onProgress) { return this.request({ type: 'evaluate', spec }, { onProgress }); }
@@ -84,11 +168,34 @@ export class WorkerBridge {
     const id = this.nextId++;
     this.current = { id, type: next.message.type, resolve: next.resolve, reject: next.reject, onProgress: next.onProgress };
     this.worker.postMessage({ ...next.message, id }, next.transfer);
+    if (TALKATIVE.has(this.current.type)) this.watch();
+  }
+
+  // While a talkative request runs, checks that the worker still speaks; a silent one is treated as dead (killed
+  // by the browser for its memory, or hung) and restarted.
+  watch() {
+    this.lastHeard = Date.now();
+    if (this.watchdog) return;
+    this.watchdog = setInterval(() => {
+      const cur = this.current;
+      if (!cur || !TALKATIVE.has(cur.type)) { this.unwatch(); return; }
+      const silent = Date.now() - this.lastHeard;
+      if (silent > this.silenceLimitMs) {
+        this.unwatch();
+        this.onCrash(`it sent nothing for ${(silent / 1000).toFixed(1)} s`);
+      }
+    }, Math.max(50, Math.min(1000, this.silenceLimitMs / 4)));
+  }
+
+  unwatch() {
+    if (this.watchdog) clearInterval(this.watchdog);
+    this.watchdog = null;
   }
 
   onMessage(reply) {
     const cur = this.current;
     if (!reply || typeof reply !== 'object') return;
+    this.lastHeard = Date.now();
     // 'ready' answers init (the sketch gives it no id); every other reply names its request.
     if (reply.type === 'ready') {
       if (cur && cur.type === 'init') { this.current = null; cur.resolve(reply); this.pump(); }
@@ -101,7 +208,8 @@ export class WorkerBridge {
     }
     this.current = null;
     if (reply.type === 'error') {
-      const err = new EngineError(reply.kind || 'internal', reply.message || 'unknown error');
+      const internal = (reply.kind || 'internal') === 'internal' && cur.type !== 'init';
+      const err = new EngineError(reply.kind || 'internal', reply.message || 'unknown error', { restarted: internal });
       cur.reject(err);
       // An internal error may leave the module in a bad state: start afresh (the queue waits for the restart).
       if (err.kind === 'internal' && cur.type !== 'init') {
@@ -126,12 +234,17 @@ export class WorkerBridge {
       for (const q of this.queue.splice(0)) q.reject(new EngineError('internal', `The fill engine could not start: ${why}.`));
       return;
     }
-    if (cur) cur.reject(new EngineError('internal', `The fill engine stopped unexpectedly${what ? ` (${what})` : ''}.`));
+    if (cur) {
+      cur.reject(new EngineError('internal', `The fill engine stopped unexpectedly${what ? ` (${what})` : ''}; it was restarted with the trial as loaded`,
+        { restarted: true }));
+    }
     this.restart().catch((e) => { if (this.hooks.onRestartFailed) this.hooks.onRestartFailed(e); });
   }
 
-  // Stops whatever runs now and everything queued; the promises reject with CancelledError.
+  // Stops whatever runs now and everything queued (in the helper too); the promises reject with CancelledError.
   cancel() {
+    this.cancels++;
+    if (this.helper && (this.helper.current || this.helper.queue.length)) this.helper.cancel();
     const cur = this.current;
     const queued = this.queue.splice(0);
     this.current = null;
@@ -143,12 +256,13 @@ export class WorkerBridge {
   // Terminates the worker, starts a new one and reloads the last trial. Resolves when the new worker holds it.
   async restart() {
     this.restarts++;
+    this.unwatch();
     if (this.worker) this.worker.terminate();
     this.worker = null;
     this.restarting = true;
     let ready;
     try {
-      ready = await this.start();
+      ready = await this.startWorker();
     } finally {
       this.restarting = false;
     }
@@ -168,7 +282,16 @@ export class WorkerBridge {
   }
 
   terminate() {
+    this.unwatch();
     if (this.worker) this.worker.terminate();
     this.worker = null;
+    if (this.helper) this.helper.terminate();
+  }
+
+  // Test hook: kills a worker ('main' or 'helper') the way the browser kills one that ran out of memory, without
+  // telling the bridge; the bridge must find out by itself (its watchdog), as it would in real life.
+  killWorkerForTest(which = 'main') {
+    const bridge = which === 'helper' ? this.helper : this;
+    if (bridge && bridge.worker) bridge.worker.terminate();
   }
 }

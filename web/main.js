@@ -368,13 +368,23 @@ async function runFill() {
     messages.info(`Filled ${name}:`, `${r.samplesFilled} of ${r.samplesMissing} missing samples in ${r.seconds.toFixed(2)} s.`);
   } catch (e) {
     if (e instanceof CancelledError) messages.info('Fill cancelled.', 'The trial is as it was loaded.');
-    else messages.fromError('Could not fill', name, e);
+    else offerRetry(messages.fromError('Could not fill', name, e), e);
   } finally {
     state.busy = null;
     showProgress(false);
     renderFiles();
     refreshButtons();
   }
+}
+
+// After the engine died and was restarted (the trial as loaded is kept), the message gets a Retry button.
+function offerRetry(messageId, error) {
+  if (!error || !error.restarted) return;
+  const text = $('messages').querySelector(`[data-id="${messageId}"] .text`);
+  if (!text) return;
+  const retry = Object.assign(document.createElement('button'), { type: 'button', className: 'retry', textContent: 'Retry the fill' });
+  retry.addEventListener('click', () => { text.closest('.message').remove(); runFill(); });
+  text.append(retry);
 }
 
 async function runUndo() {
