@@ -124,7 +124,10 @@ const parts = { forward: [], backward: [], fuse: [] };
 for (let i = 0; i < runs; i++) {
   const f = await a.request({ type: 'fillPass', options, direction: 'forward' });
   const bw = await a.request({ type: 'fillPass', options, direction: 'backward' });
-  if (i === 0) console.log(`pass sizes: forward ${f.samples.length} samples (${f.samples.byteLength + f.xyz.byteLength} bytes), backward ${bw.samples.length}`);
+  if (i === 0) {
+    console.log(`passes: forward ${f.samples.length} samples (${f.samples.byteLength + f.xyz.byteLength} bytes), ${f.problems} frame problems, ${f.iterations} solver iterations; ` +
+                `backward ${bw.samples.length} samples, ${bw.problems} problems, ${bw.iterations} iterations`);
+  }
   const t = performance.now();
   const fused = await a.request({ type: 'fuse', options, forward: f, backward: bw }, { transfer: [f.samples.buffer, f.xyz.buffer, bw.samples.buffer, bw.xyz.buffer] });
   parts.fuse.push(performance.now() - t);

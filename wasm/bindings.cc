@@ -542,7 +542,8 @@ val EvaluateMethods(const val& spec, const val& progress) {
 // ---- split fills: gomes2021's two passes in two workers (split_fill.h) ----------------------------------------
 // Passes and fusion run on `base` (the trial as loaded, or as knocked out), as fill() does by default. A pass
 // crosses as {direction, frames, markers, fingerprint (16 hex digits: a JS number cannot hold 64 bits),
-// samples: Uint32Array (f · markers + m, ascending), xyz: Float64Array (3 per sample), cancelled, seconds}.
+// samples: Uint32Array (f · markers + m, ascending), xyz: Float64Array (3 per sample), cancelled, seconds,
+// problems, iterations (the frame problems it solved and their solver iterations)}.
 
 gapfill::PassDirection DirectionFrom(const std::string& name, const std::string& where) {
   if (name == "forward") return gapfill::PassDirection::kForward;
@@ -584,6 +585,8 @@ val FillPass(const val& options, const std::string& direction, const val& progre
     r.set("xyz", CopyToJs("Float64Array", p.xyz.data(), p.xyz.size()));
     r.set("cancelled", p.cancelled);
     r.set("seconds", p.seconds);
+    r.set("problems", p.problems);
+    r.set("iterations", p.iterations);
     return r;
   });
 }

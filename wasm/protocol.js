@@ -102,7 +102,8 @@ export const Reply = Object.freeze({
   /**
    * (added) {type:'passed', id, direction, frames, markers, fingerprint (16 hex digits, of the trial and options),
    *  samples: Uint32Array (sample indices f * markers + m, ascending: only samples inside gaps), xyz: Float64Array
-   *  (3 per sample, the pass's own estimate in the trial's units), cancelled, seconds}. Send it as it is to `fuse`.
+   *  (3 per sample, the pass's own estimate in the trial's units), cancelled, seconds, problems, iterations (frame
+   *  problems solved, solver iterations)}. Send it as it is to `fuse`.
    */
   PASSED: 'passed',
   /** {type:'error', id, request (added: the request type), kind: ErrorKind, message} */

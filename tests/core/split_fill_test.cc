@@ -173,6 +173,8 @@ TEST(SplitFill, PassEstimatesHoldOnlyTheSamplesInsideGaps) {
     EXPECT_EQ(p.markers, t.markers());
     EXPECT_EQ(p.samples.size(), missing) << PassDirectionName(d);  // every gap here is reachable both ways
     EXPECT_EQ(p.xyz.size(), 3 * p.samples.size());
+    EXPECT_GT(p.problems, 0u);
+    EXPECT_GE(p.iterations, p.problems);
     for (std::size_t i = 0; i < p.samples.size(); ++i) {
       EXPECT_EQ(t.state[p.samples[i]], SampleState::kMissing);
       if (i) EXPECT_LT(p.samples[i - 1], p.samples[i]);

@@ -63,6 +63,7 @@ test('two module instances, one pass each, fused: the same bits as one fill (gen
     assert.ok(forward.samples.length <= missing && backward.samples.length <= missing);
     assert.ok(forward.samples instanceof Uint32Array && forward.xyz instanceof Float64Array);
     assert.equal(forward.xyz.length, 3 * forward.samples.length);
+    assert.ok(forward.problems > 0 && Number.isInteger(forward.iterations), 'the pass says how much it solved');
     assert.deepEqual(transferablesOf(forward).length, 2);
     assertSameFill(filled, run(coreC, { type: Request.FILL, options, float64: true }));
   }

@@ -40,6 +40,7 @@ struct PassEstimates {
   std::vector<double> xyz;               // 3 per sample, in the trial's units (the pass's own estimate, unfused)
   bool cancelled = false;                // the progress callback asked to stop; samples and xyz are empty
   double seconds = 0.0;
+  std::size_t problems = 0, iterations = 0;  // frame problems the pass solved and their solver iterations (§3.2)
 };
 
 // Which passes Fill(trial, options) would run. Throws Error(kInvalidOptions) as RunFillPass does.

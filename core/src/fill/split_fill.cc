@@ -176,6 +176,8 @@ PassEstimates RunFillPass(const Trial& trial, const FillOptions& options, PassDi
                       forward ? "forward pass" : "backward pass", 0.05, 1.0, result))
     return finish(true);
 
+  out.problems = result.counters.problems;
+  out.iterations = result.counters.iterations;
   // Only the samples Fuse will take from this pass: those it estimated inside the gaps it serves, ascending.
   const std::size_t n = trial.markers();
   for (const Gap& g : gaps) {
