@@ -116,9 +116,21 @@ test('cancel during a two-worker fill stops both workers; the next fill runs in 
   const opened = await pageWithTrial(t);
   if (!opened) return;
   const { page, context } = opened;
-  await page.click('#fill-button');
-  await page.waitForFunction(() => /two workers/.test(window.gapfill.state.progress.stage), null, { timeout: 60000, polling: 10 });
-  await page.click('#cancel-button');
+  // Cancel from the page itself at the first progress of the two passes, so that even a fast fill is caught.
+  const cancelledDuring = await page.evaluate(() => new Promise((resolve) => {
+    const el = document.getElementById('progress-stage');
+    const seen = new MutationObserver(() => {
+      if (!/two workers/.test(el.textContent)) return;
+      seen.disconnect();
+      const b = window.gapfill.bridge;
+      const running = [b.current && b.current.type, b.helper.current && b.helper.current.type];
+      document.getElementById('cancel-button').click();
+      resolve(running);
+    });
+    seen.observe(el, { childList: true, characterData: true, subtree: true });
+    document.getElementById('fill-button').click();
+  }));
+  assert.deepEqual(cancelledDuring, ['fillPass', 'fillPass'], 'cancelled while both passes ran');
   await idle(page);
   await page.waitForFunction(() => !window.gapfill.bridge.busy && !window.gapfill.bridge.helper.busy && !window.gapfill.bridge.restarting, null, { timeout: 60000 });
   const c = await page.evaluate(() => ({ filled: window.gapfill.state.filled, restarts: window.gapfill.bridge.restarts, helperRestarts: window.gapfill.bridge.helper.restarts, msgs: window.gapfill.state.messages.map((m) => m.text) }));
@@ -153,9 +165,21 @@ for (const which of ['main', 'helper']) {
     const before = await loadedView(page);
     // The bridge decides a worker is dead after this much silence during a fill (30 s by default).
     await page.evaluate(() => { window.gapfill.bridge.silenceLimitMs = 1500; window.gapfill.bridge.helper.silenceLimitMs = 1500; });
-    await page.click('#fill-button');
-    await page.waitForFunction(() => /two workers/.test(window.gapfill.state.progress.stage), null, { timeout: 60000, polling: 10 });
-    await page.evaluate((w) => window.gapfill.bridge.killWorkerForTest(w), which);
+    // Kill at the first progress of the two passes (from the page itself, so that even a fast fill is caught).
+    const killedDuring = await page.evaluate((w) => new Promise((resolve) => {
+      const el = document.getElementById('progress-stage');
+      const seen = new MutationObserver(() => {
+        if (!/two workers/.test(el.textContent)) return;
+        seen.disconnect();
+        const b = w === 'helper' ? window.gapfill.bridge.helper : window.gapfill.bridge;
+        const running = b.current && b.current.type;
+        window.gapfill.bridge.killWorkerForTest(w);
+        resolve(running);
+      });
+      seen.observe(el, { childList: true, characterData: true, subtree: true });
+      document.getElementById('fill-button').click();
+    }), which);
+    assert.equal(killedDuring, 'fillPass', 'killed while its pass ran');
     await page.waitForFunction(() => window.gapfill.state.messages.some((m) => m.level === 'error'), null, { timeout: 30000 });
     await idle(page);
     const msgs = await page.evaluate(() => window.gapfill.state.messages.filter((m) => m.level === 'error').map((m) => m.text));
