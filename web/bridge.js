@@ -46,6 +46,7 @@ export class WorkerBridge {
     this.helper = null;           // the helper worker's own bridge (parallel: false), or null
     this.helperLoaded = Promise.resolve(false);  // resolves true once the helper holds the last loaded trial
     this.loads = 0;               // successful loads so far
+    this.knockedOut = null;       // the spec of the knockout this worker holds (null: the trial as loaded)
     this.cancels = 0;             // cancel() calls so far: a fill started before one must not run after it
     this.splitFills = 0;          // fills that ran in two workers (for tests and the curious)
     this.silenceLimitMs = 30000;  // a talkative request with no message for this long: the worker is dead
@@ -70,7 +71,15 @@ export class WorkerBridge {
 
   // A helper that fails to start or to restart is dropped: fills then run in this worker alone.
   startHelper() {
-    const helper = new WorkerBridge(this.createWorker, { onRestartFailed: () => { if (this.helper === helper) this.helper = null; } }, { parallel: false });
+    const helper = new WorkerBridge(this.createWorker, {
+      onRestartFailed: () => { if (this.helper === helper) this.helper = null; },
+      // The restarted helper reloaded the trial as loaded: it must repeat this worker's knockout, if any.
+      onRestart: (ready, loaded) => {
+        if (this.helper !== helper) return;
+        if (!loaded) this.helperLoaded = Promise.resolve(false);
+        else if (this.knockedOut) this.syncHelper();
+      },
+    }, { parallel: false });
     this.helper = helper;
     helper.start().catch(() => { if (this.helper === helper) this.helper = null; });
   }
@@ -98,10 +107,26 @@ export class WorkerBridge {
   // Sends one request after those queued before it. Resolves with the reply, rejects with EngineError or
   // CancelledError. `transfer` lists buffers to transfer; `onProgress(fraction, stage)` gets progress replies.
   request(message, { transfer = [], onProgress = null } = {}) {
-    return new Promise((resolve, reject) => {
+    const reply = new Promise((resolve, reject) => {
       this.queue.push({ message, transfer, onProgress, resolve, reject });
       this.pump();
     });
+    if (message.type === 'knockout' || message.type === 'undo') {
+      reply.then(() => { this.knockedOut = message.type === 'knockout' ? message.spec : null; this.syncHelper(); }, () => {});
+    }
+    return reply;
+  }
+
+  // A helper's pass fits this worker's fill only if both hold the same trial (the fuse refuses passes of another
+  // trial by their fingerprint). A knockout starts from the trial as loaded and is deterministic by its seed, so
+  // the helper repeats this worker's last accepted knockout (or undoes one) after every change: a knockout, an
+  // undo, a restart of either worker. helperLoaded resolves true once the helper holds the same trial.
+  syncHelper() {
+    const helper = this.helper;
+    if (!helper) return;
+    const step = this.knockedOut ? { type: 'knockout', spec: this.knockedOut } : { type: 'undo' };
+    this.helperLoaded = this.helperLoaded.then((holds) =>
+      holds && this.helper === helper ? helper.request(step).then(() => this.helper === helper, () => false) : false);
   }
 
   // Loads a file; the bridge keeps a copy of the bytes so it can reload the trial into a restarted worker. The
@@ -111,6 +136,7 @@ export class WorkerBridge {
     const reply = await this.request({ type: 'load', name, bytes }, { transfer: [bytes] });
     this.lastLoad = { name, bytes: keep };
     this.loads++;
+    this.knockedOut = null;
     this.helperLoaded = this.helper ? this.helper.load(name, keep.slice(0)).then(() => true, () => false) : Promise.resolve(false);
     return reply;
   }
@@ -277,6 +303,7 @@ export class WorkerBridge {
       }).catch(() => null);
     }
     this.pump();
+    if (this.knockedOut) { this.knockedOut = null; this.syncHelper(); }  // this worker holds the trial as loaded
     if (this.hooks.onRestart) this.hooks.onRestart(ready, loaded);
     return loaded;
   }
