@@ -25,5 +25,5 @@ grep -Eq "^linear +1 .* 120 of 120$" "$dir/out2" || fail "unfilled count: $(cat 
 
 "$gapfill" bench "$walk" --methods nosuch 2>"$dir/err"
 [ $? -eq 2 ] || fail "unknown method should exit 2"
-grep -Eq "^gapfill: --methods: unknown method 'nosuch' \(available: ([a-z0-9]+, )*linear" "$dir/err" || fail "message: $(cat "$dir/err")"
+grep -Eq "^gapfill: --methods: unknown method 'nosuch' \(available: ([a-z0-9_]+, )*linear" "$dir/err" || fail "message: $(cat "$dir/err")"
 echo "ok"

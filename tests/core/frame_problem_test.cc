@@ -233,5 +233,49 @@ TEST(FrameProblem, MinimiserEqualsCeresSolveWithSoftLOneLoss) {
   }
 }
 
+// gomes2021_rigid's fourth principle: a RigidTerm is one more 3-residual block after the motion terms, of Eq. 8's
+// bounded form around the rigid prediction q_i(f).
+TEST(FrameProblem, RigidTermIsABoundedPullTowardsTheRigidPrediction) {
+  FrameProblem p = ClusterProblem(Eigen::Vector3d(5, -3, 12), 2.0, true);
+  const int without = p.RawResidualCount();
+  p.rigids.push_back({0, Eigen::Vector3d(6, -2, 11), 0.8});
+  ASSERT_EQ(p.RawResidualCount(), without + 3);
+  ASSERT_EQ(p.BlockSizes().back(), 3);
+  Eigen::VectorXd x(3);
+  x << 9.0, -1.0, 10.0;
+  Eigen::VectorXd r(p.RawResidualCount());
+  p.RawResiduals(x.data(), r.data(), nullptr);
+  const Eigen::Vector3d u = Eigen::Vector3d(x[0], x[1], x[2]) - Eigen::Vector3d(6, -2, 11);
+  const Eigen::Vector3d rr(r[without], r[without + 1], r[without + 2]);
+  EXPECT_NEAR(rr.norm(), std::erf(u.norm() / 0.8 / std::sqrt(2.0)), 1e-12);  // ‖r‖ = erf(a/(√2 s)) < 1
+  EXPECT_NEAR((rr.normalized() - u.normalized()).norm(), 0.0, 1e-12);
+  ExpectJacobianMatchesCentralDifferences(p, x, false);
+  ExpectJacobianMatchesCentralDifferences(p, x, true);
+  Eigen::VectorXd at_target(3);
+  at_target << 6.0 + 1e-5, -2.0, 11.0;  // the series branch near u = 0
+  ExpectJacobianMatchesCentralDifferences(p, at_target, true);
+}
+
+TEST(FrameProblem, RigidTermAloneIsMinimisedAtItsTargetAndChangesNothingElse) {
+  FrameProblem alone;
+  alone.variables = 1;
+  alone.rigids.push_back({0, Eigen::Vector3d(30, -40, 50), 1.5});
+  Eigen::VectorXd x(3);
+  x << 31.0, -42.0, 49.0;
+  FrameSolver solver;
+  solver.Solve(alone, x);
+  EXPECT_NEAR((Eigen::Vector3d(x[0], x[1], x[2]) - Eigen::Vector3d(30, -40, 50)).norm(), 0.0, 1e-5);
+  // The paper's blocks come out the same bits with or without a rigid term after them.
+  const FrameProblem paper = JointProblem();
+  FrameProblem with = paper;
+  with.rigids.push_back({1, Eigen::Vector3d(-50, 10, 70), 1.0});
+  Eigen::VectorXd y(6);
+  y << 22, 27, 43, -48, 12, 66;
+  Eigen::VectorXd a(paper.RawResidualCount()), b(with.RawResidualCount());
+  paper.RawResiduals(y.data(), a.data(), nullptr);
+  with.RawResiduals(y.data(), b.data(), nullptr);
+  for (int k = 0; k < paper.RawResidualCount(); ++k) EXPECT_EQ(a[k], b[k]) << k;
+}
+
 }  // namespace
 }  // namespace gapfill::gomes

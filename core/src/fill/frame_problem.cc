@@ -21,6 +21,28 @@ struct Block {
   Eigen::Matrix3d ja = Eigen::Matrix3d::Zero(), jb = Eigen::Matrix3d::Zero();
 };
 
+// The 3-residual block r = u · erf(a/(√2 s))/a of an offset u = x − target, a = ‖u‖ (Eq. 8's form: its squared
+// norm is erf(a/(√2 s))², and it is smooth at u = 0, where the scalar form's Jacobian is undefined).
+void SaturatingOffset(const Eigen::Vector3d& u, double scale, int marker, bool jacobians, Block& block) {
+  const double a = u.norm();                                  // d_ipp(f) for Eq. 8
+  const double y = a / (kSqrt2 * scale);                      // z₂/√2, Eq. 8
+  double g, dg_over_a;  // g(a) = erf(y)/a and g'(a)/a, by their series where the direct forms cancel
+  if (y < 1e-3) {
+    const double y2 = y * y;
+    g = kSqrt2OverPi / scale * (1.0 - y2 / 3.0 + y2 * y2 / 10.0);
+    dg_over_a = kSqrt2OverPi / (scale * scale * scale) * (-1.0 / 3.0 + 0.2 * y2);
+  } else {
+    const double e = std::erf(y);
+    g = e / a;
+    dg_over_a = (kSqrt2OverPi / scale * std::exp(-y * y) * a - e) / (a * a * a);
+  }
+  block.size = 3;
+  block.a = marker;
+  block.b = -1;
+  for (int k = 0; k < 3; ++k) block.r[k] = u[k] * g;
+  if (jacobians) block.ja = g * Eigen::Matrix3d::Identity() + dg_over_a * (u * u.transpose());  // d(u g)/du
+}
+
 // Calls visit(Block) for every raw block, in the order of FrameProblem::BlockSizes().
 template <typename Visit>
 void ForEachBlock(const FrameProblem& problem, const double* x, bool jacobians, Visit&& visit) {
@@ -51,24 +73,11 @@ void ForEachBlock(const FrameProblem& problem, const double* x, bool jacobians, 
     visit(block);
   }
   for (const MotionTerm& t : problem.motions) {
-    const Eigen::Vector3d u = Variable(x, t.marker) - t.target;
-    const double a = u.norm();                                  // d_ipp(f)
-    const double y = a / (kSqrt2 * t.scale);                    // z₂/√2, Eq. 8
-    double g, dg_over_a;  // g(a) = erf(y)/a and g'(a)/a, by their series where the direct forms cancel
-    if (y < 1e-3) {
-      const double y2 = y * y;
-      g = kSqrt2OverPi / t.scale * (1.0 - y2 / 3.0 + y2 * y2 / 10.0);
-      dg_over_a = kSqrt2OverPi / (t.scale * t.scale * t.scale) * (-1.0 / 3.0 + 0.2 * y2);
-    } else {
-      const double e = std::erf(y);
-      g = e / a;
-      dg_over_a = (kSqrt2OverPi / t.scale * std::exp(-y * y) * a - e) / (a * a * a);
-    }
-    block.size = 3;
-    block.a = t.marker;
-    block.b = -1;
-    for (int k = 0; k < 3; ++k) block.r[k] = u[k] * g;
-    if (jacobians) block.ja = g * Eigen::Matrix3d::Identity() + dg_over_a * (u * u.transpose());  // d(u g)/du
+    SaturatingOffset(Variable(x, t.marker) - t.target, t.scale, t.marker, jacobians, block);  // Eq. 8
+    visit(block);
+  }
+  for (const RigidTerm& t : problem.rigids) {
+    SaturatingOffset(Variable(x, t.marker) - t.target, t.scale, t.marker, jacobians, block);  // fourth principle
     visit(block);
   }
 }
@@ -119,7 +128,7 @@ double SoftL1(double s) { return 2.0 * (std::sqrt(1.0 + s) - 1.0); }
 
 std::vector<int> FrameProblem::BlockSizes() const {
   std::vector<int> b(2 * distances.size(), 1);
-  b.insert(b.end(), motions.size(), 3);
+  b.insert(b.end(), motions.size() + rigids.size(), 3);
   return b;
 }
 

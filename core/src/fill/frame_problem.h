@@ -44,6 +44,16 @@ struct MotionTerm {
   double scale = 1.0;                                // s > 0
 };
 
+// The fourth principle of gomes2021_rigid (docs/algorithm.md, "gomes2021_rigid"): variable marker i near the
+// position q_i(f) that the least-squares rigid motion (Kabsch) of its auxiliary markers from a reference frame
+// carries it to. Same bounded form as Eq. 8: with u = x_i − q_i(f), a = ‖u‖, r = u · erf(a/(√2 s))/a, where
+// s > 0 is the rigid model's own error at f (floored by the caller).
+struct RigidTerm {
+  int marker = 0;                                    // i, a variable index
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();  // q_i(f)
+  double scale = 1.0;                                // s > 0
+};
+
 struct FrameProblem {
   int variables = 0;  // markers; 3 coordinates each
   // Principle 1 as z₁ itself instead of erf(z₁/√2): not the paper's objective, but one whose pull does not vanish
@@ -51,10 +61,13 @@ struct FrameProblem {
   bool unbounded_distances = false;
   std::vector<DistanceTerm> distances;
   std::vector<MotionTerm> motions;
+  std::vector<RigidTerm> rigids;  // empty for gomes2021 (the paper's three principles only)
 
-  int RawResidualCount() const { return static_cast<int>(2 * distances.size() + 3 * motions.size()); }
+  int RawResidualCount() const {
+    return static_cast<int>(2 * distances.size() + 3 * motions.size() + 3 * rigids.size());
+  }
   // Raw (not robustified) residuals, blocks in the order: for each distance term [Eq. 5, Eq. 9], then for each
-  // motion term [Eq. 8 ×3]. `jacobian` (column-major, RawResidualCount() × 3·variables) may be null.
+  // motion term [Eq. 8 ×3], then for each rigid term [×3]. `jacobian` (column-major, RawResidualCount() × 3·variables) may be null.
   void RawResiduals(const double* x, double* residuals, double* jacobian) const;
   // Sizes of the raw blocks, in the same order (the loss applies to each block's squared norm).
   std::vector<int> BlockSizes() const;

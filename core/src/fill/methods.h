@@ -6,6 +6,7 @@
 namespace gapfill {
 
 MethodInfo Gomes2021Method();  // gomes2021.cc
+MethodInfo Gomes2021RigidMethod();  // gomes2021_rigid.cc
 MethodInfo LinearMethod();     // linear.cc
 MethodInfo SplineMethod();     // spline.cc
 MethodInfo PatternMethod();    // pattern.cc

@@ -55,7 +55,7 @@ const std::vector<Field>& Fields() {
     auto add = [&](std::string name, std::string methods, std::string description, Member m) {
       f.push_back({{name, TypeName(m), std::move(methods), std::move(description), ToText(d, m)}, m});
     };
-    add("method", "all", "fill method: gomes2021 (default), linear, spline, pattern, rigid, pca, auto",
+    add("method", "all", "fill method: gomes2021 (default), gomes2021_rigid, linear, spline, pattern, rigid, pca, auto",
         &FillOptions::method);
     add("max_auxiliary_markers", "gomes2021", "a_thr (§3.1.1): at most this many auxiliary markers per marker",
         &FillOptions::max_auxiliary_markers);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "auxiliary_markers.h"
+#include "comparator_util.h"
 #include "frame_problem.h"
 #include "reconstruction_sets.h"
 
@@ -41,6 +43,41 @@ bool HasSaturatedDistance(const FrameProblem& problem, const Eigen::VectorXd& x,
   for (std::size_t k = 0; k < problem.distances.size(); ++k)
     if (std::abs(r[2 * k]) > 0.9973002039367398) return true;
   return false;
+}
+
+constexpr std::size_t kNoFrame = static_cast<std::size_t>(-1);
+
+// The fourth principle of gomes2021_rigid for marker i at frame f: the donors are the markers of A_i known at f
+// (measured, or solved earlier at f, and not a variable of this problem: `usable`) and present at the reference
+// frame `ref` (i's last measured frame in the pass); with at least three of them, not on a line, their
+// least-squares rigid motion from ref to f (Kabsch) carries i's position at ref to q_i(f). The term's scale is the
+// donors' own misfit (RMS of |R·d(ref) + t − d(f)|, how far from rigid they moved), with the error of the four
+// or more positions involved, ε·√2, added in quadrature. Returns false (no term) when there are too few donors.
+template <typename Usable>
+bool RigidPrediction(const std::vector<double>& xyz, const std::vector<std::uint8_t>& present, std::size_t n,
+                     std::size_t i, std::size_t f, std::size_t ref, const std::vector<std::size_t>& aux_i,
+                     double eps, Usable usable, Eigen::MatrixX3d& from, Eigen::MatrixX3d& to, RigidTerm& term) {
+  if (ref == kNoFrame) return false;
+  std::size_t k = 0;
+  from.resize(static_cast<Eigen::Index>(aux_i.size()), 3);
+  to.resize(static_cast<Eigen::Index>(aux_i.size()), 3);
+  for (std::size_t j : aux_i) {
+    if (!usable(j) || !present[f * n + j] || !present[ref * n + j]) continue;
+    from.row(static_cast<Eigen::Index>(k)) = Point(xyz, ref * n + j).transpose();
+    to.row(static_cast<Eigen::Index>(k)) = Point(xyz, f * n + j).transpose();
+    ++k;
+  }
+  if (k < 3) return false;
+  from.conservativeResize(static_cast<Eigen::Index>(k), 3);
+  to.conservativeResize(static_cast<Eigen::Index>(k), 3);
+  if (comparators::SpreadAcrossLine(from) < 2.0 * eps) return false;  // the rotation about the line is free
+  const comparators::RigidMotion motion = comparators::FitRigidMotion(from, to);
+  double misfit2 = 0.0;
+  for (Eigen::Index r = 0; r < from.rows(); ++r)
+    misfit2 += (motion.Apply(from.row(r).transpose()) - to.row(r).transpose()).squaredNorm();
+  term.target = motion.Apply(Point(xyz, ref * n + i));
+  term.scale = std::sqrt(misfit2 / static_cast<double>(k) + 2.0 * eps * eps);
+  return true;
 }
 
 }  // namespace
@@ -87,6 +124,9 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
   FrameProblem problem, distance_only;
   Eigen::VectorXd x, start;
   std::vector<double> scratch;
+  // gomes2021_rigid: each marker's last measured frame so far in the pass (the fourth principle's reference).
+  std::vector<std::size_t> last_measured(n, kNoFrame);
+  Eigen::MatrixX3d rigid_from, rigid_to;
   const Eigen::Matrix3d& transition = gain.Transition();
 
   const std::size_t count = forward ? stop_frame + 1 : frames - stop_frame;
@@ -123,6 +163,7 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
         problem.variables = static_cast<int>(group.size());
         problem.distances.clear();
         problem.motions.clear();
+        problem.rigids.clear();
         x.resize(3 * static_cast<Eigen::Index>(group.size()));
         auto variable_of = [&](std::size_t m) {
           for (std::size_t v = 0; v < group.size(); ++v)
@@ -170,6 +211,17 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
                                        eps * std::sqrt(1.0 + 2.0 * mu * mu)});
           motion.scale = std::sqrt(own * own + std::min(variance[i], 1e8 * eps * eps));
           problem.motions.push_back(motion);
+        }
+        // The fourth principle (gomes2021_rigid); where it exists its prediction is also the initial guess.
+        for (std::size_t v = 0; settings.rigid_principle && v < group.size(); ++v) {
+          RigidTerm rigid;
+          rigid.marker = static_cast<int>(v);
+          const auto usable = [&](std::size_t j) { return variable_of(j) < 0; };
+          if (!RigidPrediction(result.xyz, present, n, group[v], f, last_measured[group[v]], aux[group[v]], eps,
+                               usable, rigid_from, rigid_to, rigid))
+            continue;
+          problem.rigids.push_back(rigid);
+          x.segment<3>(3 * v) = rigid.target;
         }
         start = x;
         if (problem.RawResidualCount() == 0) {
@@ -243,6 +295,9 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
     }
 
     variance.swap(variance_now);
+    if (settings.rigid_principle)
+      for (std::size_t m = 0; m < n; ++m)
+        if (trial.state[f * n + m] != SampleState::kMissing) last_measured[m] = f;
 
     // 4. Every present marker's filter is updated with position, velocity and acceleration (finite differences in
     // the pass direction; 0 where the previous samples are missing), measured or estimated (§3.1.2).
@@ -265,6 +320,83 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
     }
   }
   return progress.Update(end, stage);
+}
+
+// The loop of gomes2021.cc (§3.1.1, §3.2, §3.3, §4.3), with the fourth principle on or off.
+void FillByPasses(Trial& trial, MethodContext& ctx, bool rigid_principle) {
+  const FillOptions& o = ctx.options;
+  const std::size_t frames = trial.frames, n = trial.markers();
+  if (!ctx.progress.Update(0.0, "auxiliary markers")) return;
+
+  // A_i, from the calibration trial when there is one (§3.1.1, §4.3), else from the trial itself. d_thr is in mm.
+  const Trial& source = ctx.calibration ? *ctx.calibration : trial;
+  const auto aux = FindAuxiliaryMarkers(source, static_cast<std::size_t>(o.max_auxiliary_markers),
+                                        o.auxiliary_distance_sd_mm / MillimetresPerUnit(source.units));
+  if (!ctx.progress.Update(0.05, "auxiliary markers")) return;
+
+  // Which gaps each pass serves. A gap with a valid sample before it is reachable forward, one with a valid
+  // sample after it backward; with bidirectional off, backward serves only the gaps forward cannot reach.
+  const auto& gaps = ctx.gaps;
+  auto forward_reaches = [&](const Gap& g) { return g.first > 0; };
+  auto backward_reaches = [&](const Gap& g) { return g.last + 1 < frames; };
+  auto backward_serves = [&](const Gap& g) {
+    return backward_reaches(g) && (o.bidirectional || !forward_reaches(g));
+  };
+  bool need_forward = false, need_backward = false;
+  std::size_t forward_stop = 0, backward_stop = frames - 1;
+  for (const Gap& g : gaps) {
+    if (forward_reaches(g)) {
+      need_forward = true;
+      forward_stop = std::max(forward_stop, g.last);
+    }
+    if (backward_serves(g)) {
+      need_backward = true;
+      backward_stop = std::min(backward_stop, g.first);
+    }
+  }
+
+  UkfSettings ukf;
+  ukf.dt = 1.0 / trial.rate;
+  ukf.unit = 1.0 / MillimetresPerUnit(trial.units);
+  ukf.measurement_error = o.measurement_error_mm * ukf.unit;
+  ukf.alpha = o.ukf_alpha;
+  ukf.beta = o.ukf_beta;
+  ukf.kappa = o.ukf_kappa;
+  SharedGain gain(ukf);  // one gain sequence for every marker of both passes
+  PassSettings pass;
+  pass.dt = ukf.dt;
+  pass.measurement_error = ukf.measurement_error;
+  pass.rigid_principle = rigid_principle;
+
+  const double split = need_forward && need_backward ? 0.5 : need_forward ? 0.95 : 0.05;
+  PassResult fwd, bwd;
+  if (need_forward && !RunPass(trial, aux, Direction::kForward, forward_stop, pass, gain, ctx.progress,
+                               "forward pass", 0.05, split, fwd))
+    return;
+  if (need_backward && !RunPass(trial, aux, Direction::kBackward, backward_stop, pass, gain, ctx.progress,
+                                "backward pass", split, 0.95, bwd))
+    return;
+
+  // Fusion (§4.3): more weight to the forward estimate at a gap's start, to the backward one at its end.
+  for (std::size_t gi = 0; gi < gaps.size(); ++gi) {
+    const Gap& g = gaps[gi];
+    if (!ctx.progress.Update(0.95 + 0.05 * static_cast<double>(gi) / static_cast<double>(gaps.size()), "fusion"))
+      return;
+    const bool use_f = need_forward && forward_reaches(g), use_b = need_backward && backward_serves(g);
+    if (!use_f && !use_b) continue;  // no valid sample at all: Fill() reports it
+    for (std::size_t f = g.first; f <= g.last; ++f) {
+      const std::size_t s = f * n + g.marker;
+      const bool has_f = use_f && fwd.estimated[s], has_b = use_b && bwd.estimated[s];
+      if (!has_f && !has_b) continue;
+      const double w = has_f && has_b ? BackwardWeight(f, g, o.fusion_steepness) : has_b ? 1.0 : 0.0;
+      double* out = trial.at(f, g.marker);
+      for (int k = 0; k < 3; ++k) {
+        const double a = has_f ? fwd.xyz[3 * s + k] : 0.0, b = has_b ? bwd.xyz[3 * s + k] : 0.0;
+        out[k] = w == 0.0 ? a : w == 1.0 ? b : (1.0 - w) * a + w * b;
+      }
+      trial.state[s] = SampleState::kFilled;
+    }
+  }
 }
 
 }  // namespace gapfill::gomes

@@ -27,6 +27,8 @@ struct PassSettings {
   double dt = 1.0 / 120.0;          // s
   double measurement_error = 0.5;   // ε in the trial's units: the floor of σ_dij and of Eq. 8's scale; per-frame
                                     // displacements below it give no velocity ratio (§3.2.2)
+  // gomes2021_rigid's fourth principle (a RigidTerm per estimated marker, docs/algorithm.md): off for gomes2021.
+  bool rigid_principle = false;
 };
 
 // Counters for benchmarks and tests (deterministic: no clocks).
@@ -52,5 +54,10 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
 // position t ∈ [0, 1] across the gap (t = 0 at its first frame, 1 at its last, ½ for a one-frame gap) with slope
 // `steepness`, rescaled so that w(0) = 0, w(½) = ½, w(1) = 1; strictly increasing.
 double BackwardWeight(std::size_t frame, const Gap& gap, double steepness);
+
+// The whole method: auxiliary markers (§3.1.1), the forward and backward passes for the gaps each can reach, and
+// their fusion across each gap (§4.3), written into `trial` for ctx.gaps. gomes2021_rigid calls it with the fourth
+// principle on; it is the loop of gomes2021.cc with PassSettings::rigid_principle set from `rigid_principle`.
+void FillByPasses(Trial& trial, MethodContext& ctx, bool rigid_principle);
 
 }  // namespace gapfill::gomes

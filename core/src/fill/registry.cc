@@ -8,6 +8,7 @@ const std::vector<MethodInfo>& Methods() {
   static const std::vector<MethodInfo> methods = [] {
     std::vector<MethodInfo> m;
     m.push_back(Gomes2021Method());
+    m.push_back(Gomes2021RigidMethod());
     m.push_back(LinearMethod());
     m.push_back(SplineMethod());
     m.push_back(PatternMethod());

@@ -1,0 +1,22 @@
+// gomes2021_rigid: gomes2021 with a fourth principle in every frame problem, the position its auxiliary markers'
+// rigid motion (Kabsch) from the marker's last measured frame predicts (frame_problem.h RigidTerm, passes.cc
+// RigidPrediction). Everything else is gomes2021's: auxiliary markers, UKF, passes, fusion. docs/algorithm.md,
+// "gomes2021_rigid", lists every choice.
+#include "methods.h"
+#include "passes.h"
+
+namespace gapfill {
+namespace {
+
+void FillGomes2021Rigid(Trial& trial, MethodContext& ctx) { gomes::FillByPasses(trial, ctx, true); }
+
+}  // namespace
+
+MethodInfo Gomes2021RigidMethod() {
+  return {"gomes2021_rigid",
+          "gomes2021 plus a fourth principle: the position the auxiliary markers' rigid motion (Kabsch) from the "
+          "marker's last measured frame predicts (fills start and end gaps)",
+          FillGomes2021Rigid, true};
+}
+
+}  // namespace gapfill
