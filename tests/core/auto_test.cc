@@ -72,10 +72,13 @@ TEST(AutoFill, LeavesGapsThatNoCandidateCanFillWhenEveryMarkerIsMissingTogether)
   for (std::size_t m = 0; m < 5; ++m) testing::RemoveSamples(t, m, 100, 119);
   const FillResult r = Fill(t, Auto("pca,rigid,pattern"));
   EXPECT_EQ(r.report.samples_filled, 0u);
-  for (const auto& g : r.report.gaps)
-    EXPECT_EQ(g.reason,  // rigid scored best on the knock-outs, so its failure is the one named
-              "no candidate method could fill it (rigid: rigid-body fill needs 3 donor markers present throughout "
-              "the gap; found 0)");
+  // The knock-outs copy the five gaps together (they overlap in time), so no candidate fills them there either:
+  // no score, the listed order, and the first candidate's failure is the one named.
+  for (const auto& g : r.report.gaps) {
+    EXPECT_TRUE(std::isnan(g.estimated_error_mm));
+    EXPECT_EQ(g.reason,
+              "no candidate method could fill it (pca: pca needs other markers present while this one is missing)");
+  }
 }
 
 TEST(AutoFill, FallsBackToTheNextCandidateWhenTheBestCannotFillTheRealGap) {

@@ -16,6 +16,13 @@
 namespace gapfill::cli {
 namespace {
 
+// One gap of a run whose method estimates its own error (auto): its choice, its estimate and the measured RMSE.
+struct GapEstimate {
+  std::size_t marker, first, last;
+  std::string method;
+  double estimated_mm, measured_mm;  // measured: RMSE over the gap's samples against the truth, mm
+};
+
 struct Run {
   std::string file;
   std::size_t length, markers, combination;
@@ -23,7 +30,26 @@ struct Run {
   std::string method;
   Metrics metrics;
   double seconds;
+  std::vector<GapEstimate> gaps;  // empty unless the method reported error estimates
 };
+
+// The gaps of `report` that carry an error estimate, each with the RMSE (mm) the fill made on it.
+std::vector<GapEstimate> GapEstimates(const Trial& truth, const FillResult& filled) {
+  std::vector<GapEstimate> out;
+  const double mm = MillimetresPerUnit(truth.units);
+  for (const GapReport& g : filled.report.gaps) {
+    if (!std::isfinite(g.estimated_error_mm) || g.status != GapStatus::kFilled) continue;
+    double sum = 0.0;
+    for (std::size_t f = g.gap.first; f <= g.gap.last; ++f)
+      for (int k = 0; k < 3; ++k) {
+        const double e = (filled.trial.at(f, g.gap.marker)[k] - truth.at(f, g.gap.marker)[k]) * mm;
+        sum += e * e;
+      }
+    out.push_back({g.gap.marker, g.gap.first, g.gap.last, g.method, g.estimated_error_mm,
+                   std::sqrt(sum / static_cast<double>(g.gap.length()))});
+  }
+  return out;
+}
 
 std::vector<std::string> SplitList(const std::string& text) {
   std::vector<std::string> out;
@@ -181,7 +207,8 @@ int Bench(const std::vector<std::string>& argv) {
             }
             const double seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            runs.push_back({name, length, count, c, seed, method, Evaluate(truth, filled.trial, mask), seconds});
+            runs.push_back({name, length, count, c, seed, method, Evaluate(truth, filled.trial, mask), seconds,
+                            GapEstimates(truth, filled)});
           }
         }
     }
@@ -308,6 +335,34 @@ int Bench(const std::vector<std::string>& argv) {
     PrintTable("Time per method (wall clock of Fill) and samples left unfilled (penalised as in §4.5)",
                {"Method", "Fills", "Total s", "Mean s", "Unfilled samples"}, rows);
   }
+  // Per-gap error estimates (auto): which method each gap got, and how close its estimate came to the error made.
+  for (const auto& m : methods) {
+    std::size_t total = 0, within = 0;
+    std::map<std::string, std::size_t> chosen;
+    std::vector<double> ratios;
+    for (const Run& r : runs)
+      if (r.method == m)
+        for (const GapEstimate& g : r.gaps) {
+          ++total;
+          ++chosen[g.method];
+          const double ratio = g.estimated_mm / g.measured_mm;
+          ratios.push_back(ratio);
+          if (ratio >= 0.5 && ratio <= 2.0) ++within;
+        }
+    if (total == 0) continue;
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& [name, k] : chosen) {
+      char share[32];
+      std::snprintf(share, sizeof share, "%.1f %%", 100.0 * static_cast<double>(k) / static_cast<double>(total));
+      rows.push_back({name, std::to_string(k), share});
+    }
+    PrintTable("Gaps per chosen method (" + m + ")", {"Chosen", "Gaps", "Share"}, rows);
+    std::sort(ratios.begin(), ratios.end());
+    std::printf("%s estimates: %zu of %zu gaps (%.1f %%) within a factor of 2 of the measured per-gap RMSE; median "
+                "estimate/measured %.2f\n",
+                m.c_str(), within, total, 100.0 * static_cast<double>(within) / static_cast<double>(total),
+                Quantile(ratios, 0.5));
+  }
   for (const auto& s : notes) std::printf("note: %s\n", s.c_str());
 
   if (auto json_path = args.get("json")) {
@@ -321,8 +376,18 @@ int Bench(const std::vector<std::string>& argv) {
         << "\", \"method\": " << JsonString(r.method) << ", \"rmse_marker_mm\": "
         << JsonNumber(r.metrics.rmse_marker_mm) << ", \"rmse_pose_mm\": " << JsonNumber(r.metrics.rmse_pose_mm)
         << ", \"max_error_mm\": " << JsonNumber(r.metrics.max_error_mm) << ", \"samples\": " << r.metrics.samples
-        << ", \"unfilled_samples\": " << r.metrics.unfilled_samples << ", \"seconds\": " << JsonNumber(r.seconds)
-        << "}";
+        << ", \"unfilled_samples\": " << r.metrics.unfilled_samples << ", \"seconds\": " << JsonNumber(r.seconds);
+      if (!r.gaps.empty()) {
+        o << ", \"gaps\": [";
+        for (std::size_t k = 0; k < r.gaps.size(); ++k) {
+          const GapEstimate& g = r.gaps[k];
+          o << (k ? ", " : "") << "{\"marker\": " << g.marker << ", \"first\": " << g.first << ", \"last\": " << g.last
+            << ", \"method\": " << JsonString(g.method) << ", \"estimated_error_mm\": " << JsonNumber(g.estimated_mm)
+            << ", \"rmse_mm\": " << JsonNumber(g.measured_mm) << "}";
+        }
+        o << "]";
+      }
+      o << "}";
     }
     o << (runs.empty() ? "" : "\n  ") << "],\n  \"notes\": [";
     for (std::size_t i = 0; i < notes.size(); ++i) o << (i ? ", " : "") << JsonString(notes[i]);

@@ -35,7 +35,7 @@ struct FillOptions {
                                             // reach (Gløersen & Federolf 2016's MinCumSV)
 
   // --- auto --------------------------------------------------------------------------------------------------
-  std::string auto_methods = "gomes2021,rigid,pattern,spline,pca";  // candidates, comma-separated
+  std::string auto_methods = "rigid,gomes2021_rigid,pca";  // candidates, comma-separated (docs/results.md: why)
   int auto_trials = 3;                      // knock-out trials per gap shape when estimating each method's error
   unsigned auto_seed = 1;
 };

@@ -1,13 +1,27 @@
-// auto: for each gap, the candidate method (options.auto_methods) with the lowest error measured inside the same
-// trial on gaps of the same shape: options.auto_trials times, the same marker loses a stretch of the same length
-// where it is present (touching the start or end of the trial, as the gap does, by cropping the trial there), and
-// every candidate fills it; the RMSE over those knocked-out samples is the candidate's expected error for the gap.
-// The gap is then filled with the best candidate that fills it completely; its RMSE is reported as
-// estimated_error_mm and its name as the gap's method.
+// auto: for each gap, the candidate method (options.auto_methods) with the
+// lowest error measured inside the same trial on gaps of the same shape. A gap
+// is tested together with the gaps that overlap it in time (its cluster: the
+// markers missing with it, as they are missing with it), because how many
+// markers are missing at once is what decides most methods' error
+// (docs/results.md, Table 6). options.auto_trials times, the whole cluster is
+// copied to another stretch of the trial where all its markers are present
+// (same markers, same lengths, same offsets from each other; touching the start
+// or end of the trial, as the cluster does, by cropping the trial there),
+// knocked out there, and every candidate fills the copy; the RMSE over a gap's
+// copies is the candidate's expected error for that gap. The gap is then filled
+// with the best candidate that fills it completely (ties: the listed order);
+// its RMSE is reported as estimated_error_mm and its name as the gap's method.
 //
-// Knock-out positions come from a 64-bit Mersenne Twister seeded with (auto_seed, gap index), reduced by modulo
-// rather than std::uniform_int_distribution, whose algorithm differs between standard libraries: native and WASM
-// builds pick the same positions.
+// Copies of different clusters share one test trial where they fit apart from
+// each other (fewer fills); a copy avoids, where it can, the time spans of the
+// trial's own clusters, so that its frames are missing no more markers than the
+// gap's. A cluster with no place for a copy is tested gap by gap (each gap's
+// marker alone).
+//
+// Knock-out positions come from a 64-bit Mersenne Twister seeded with
+// (auto_seed, round), reduced by modulo rather than
+// std::uniform_int_distribution, whose algorithm differs between standard
+// libraries: native and WASM builds pick the same positions.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -42,7 +56,8 @@ std::vector<Candidate> Candidates(const FillOptions& options) {
   return out;
 }
 
-// Frames [first, last] of `trial`: the marker samples only (what methods read), no source file.
+// Frames [first, last] of `trial`: the marker samples only (what methods read),
+// no source file.
 Trial Crop(const Trial& trial, std::size_t first, std::size_t last) {
   Trial out;
   out.labels = trial.labels;
@@ -59,7 +74,8 @@ Trial Crop(const Trial& trial, std::size_t first, std::size_t last) {
   return out;
 }
 
-// Runs one candidate on `trial` for `gaps` only. Returns false when the caller asked to stop.
+// Runs one candidate on `trial` for `gaps` only. Returns false when the caller
+// asked to stop.
 bool RunCandidate(const Candidate& c, Trial& trial, const std::vector<Gap>& gaps, const Trial* calibration,
                   Progress& progress, std::vector<std::string>* reasons_out = nullptr) {
   std::vector<std::string> reasons(gaps.size()), chosen(gaps.size()), notes;
@@ -79,108 +95,276 @@ bool FullyFilled(const Trial& trial, const Gap& g) {
   return true;
 }
 
-// Where a stretch of `length` frames of `marker` can be knocked out so that it has the gap's shape: for a middle
-// gap, present on the stretch and on one frame either side, away from the trial's ends; for a gap touching the
-// start (end), present on the stretch, which the crop then puts at the start (end).
-std::vector<std::size_t> KnockoutStarts(const Trial& trial, const Gap& g) {
-  const bool at_start = g.first == 0, at_end = g.last + 1 == trial.frames;
-  const std::size_t length = g.length();
-  const std::size_t pad = at_start || at_end ? 0 : 1;
-  std::vector<std::size_t> starts;
-  if (trial.frames < length + 2 * pad + 1) return starts;
-  // run[f]: how many consecutive frames from f onwards the marker is present.
-  std::vector<std::size_t> run(trial.frames + 1, 0);
-  for (std::size_t f = trial.frames; f-- > 0;) run[f] = trial.present(f, g.marker) ? run[f + 1] + 1 : 0;
-  for (std::size_t s = pad; s + length + pad <= trial.frames; ++s) {
-    if (run[s - pad] < length + 2 * pad) continue;
-    if (at_start && s + length >= trial.frames) continue;  // leave frames after the stretch
-    if (at_end && s == 0) continue;                        // leave frames before it
-    starts.push_back(s);
+// Gaps that overlap in time, transitively (indices into the gap list), in order
+// of their first gap.
+struct Cluster {
+  std::vector<std::size_t> gaps;
+  std::size_t first = 0, last = 0;  // the frames the cluster spans
+  bool at_start = false, at_end = false;
+};
+
+std::vector<Cluster> Clusters(const std::vector<Gap>& gaps, const std::vector<bool>& skip, std::size_t frames) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < gaps.size(); ++i)
+    if (!skip[i]) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return gaps[a].first < gaps[b].first; });
+  std::vector<Cluster> out;
+  for (std::size_t i : order) {
+    if (out.empty() || gaps[i].first > out.back().last) {
+      out.push_back({{i}, gaps[i].first, gaps[i].last});
+    } else {
+      out.back().gaps.push_back(i);
+      out.back().last = std::max(out.back().last, gaps[i].last);
+    }
   }
-  return starts;
+  for (Cluster& c : out) {
+    c.at_start = c.first == 0;
+    c.at_end = c.last + 1 == frames;
+  }
+  return out;
 }
+
+// One copy of a cluster in a test trial: its gaps moved by `shift` frames (copy
+// frame = gap frame + shift), in the input's frame numbers; the test trial is
+// the input's frames [lo, hi].
+struct Copy {
+  std::size_t cluster = 0;
+  std::ptrdiff_t shift = 0;
+  std::size_t lo = 0, hi = 0;
+};
+
+// Every shift that puts a copy of `c` where each of its markers is present on
+// its copied gap and on the frame either side (but for the side a start or end
+// cluster touches, where the test trial is cropped), leaving frames after
+// (before) a start (end) copy and off the trial's ends otherwise. A cluster
+// touching both ends has none.
+std::vector<std::ptrdiff_t> Shifts(const Trial& trial, const std::vector<Gap>& gaps, const Cluster& c) {
+  std::vector<std::ptrdiff_t> out;
+  if (c.at_start && c.at_end) return out;
+  const std::ptrdiff_t frames = static_cast<std::ptrdiff_t>(trial.frames);
+  const std::ptrdiff_t span = static_cast<std::ptrdiff_t>(c.last - c.first);
+  // run[m][f]: frames present from f onwards; computed per marker of the
+  // cluster.
+  std::vector<std::pair<std::size_t, std::vector<std::size_t>>> runs;
+  auto run_of = [&](std::size_t marker) -> const std::vector<std::size_t>& {
+    for (const auto& r : runs)
+      if (r.first == marker) return r.second;
+    std::vector<std::size_t> run(trial.frames + 1, 0);
+    for (std::size_t f = trial.frames; f-- > 0;) run[f] = trial.present(f, marker) ? run[f + 1] + 1 : 0;
+    runs.emplace_back(marker, std::move(run));
+    return runs.back().second;
+  };
+  for (std::ptrdiff_t first = 0; first + span < frames; ++first) {
+    const std::ptrdiff_t shift = first - static_cast<std::ptrdiff_t>(c.first);
+    if (shift == 0) continue;
+    if (c.at_start ? first + span + 1 >= frames : first < 1) continue;
+    if (c.at_end ? first < 1 : first + span + 1 >= frames) continue;
+    bool ok = true;
+    for (std::size_t i : c.gaps) {
+      const Gap& g = gaps[i];
+      const bool open_before = c.at_start && g.first == 0, open_after = c.at_end && g.last + 1 == trial.frames;
+      const std::ptrdiff_t from = static_cast<std::ptrdiff_t>(g.first) + shift - (open_before ? 0 : 1);
+      const std::ptrdiff_t to = static_cast<std::ptrdiff_t>(g.last) + shift + (open_after ? 0 : 1);
+      if (from < 0 || to >= frames ||
+          run_of(g.marker)[static_cast<std::size_t>(from)] < static_cast<std::size_t>(to - from + 1)) {
+        ok = false;
+        break;
+      }
+    }
+    if (ok) out.push_back(shift);
+  }
+  return out;
+}
+
+struct TestTrial {
+  std::vector<Copy> copies;
+  bool cropped = false;  // holds one start or end copy, cropped to it: nothing else fits
+};
 
 void FillAuto(Trial& trial, MethodContext& ctx) {
   const std::vector<Candidate> candidates = Candidates(ctx.options);
   const std::size_t nc = candidates.size(), ng = ctx.gaps.size();
   const double mm = MillimetresPerUnit(trial.units);
-  std::vector<std::vector<double>> score(ng, std::vector<double>(nc, kUntested));  // RMSE in mm per candidate
   std::vector<bool> skip(ng, false);
-
-  // 1. Expected error of every candidate on every gap's shape.
   for (std::size_t i = 0; i < ng; ++i) {
     const Gap& g = ctx.gaps[i];
-    const double begin = 0.9 * static_cast<double>(i) / ng, end = 0.9 * static_cast<double>(i + 1) / ng;
-    if (!ctx.progress.Update(begin, "auto: testing candidates")) return;
     if (g.length() == trial.frames) {
       ctx.reasons[i] = "the marker has no valid sample at all";
       skip[i] = true;
-      continue;
-    }
-    if (ctx.options.max_gap_frames > 0 && g.length() > static_cast<std::size_t>(ctx.options.max_gap_frames)) {
+    } else if (ctx.options.max_gap_frames > 0 && g.length() > static_cast<std::size_t>(ctx.options.max_gap_frames)) {
       skip[i] = true;  // Fill() leaves it missing and says why
+    }
+  }
+
+  // 1. The clusters, and where each can be copied; a cluster that fits nowhere
+  // is tested gap by gap.
+  std::vector<Cluster> clusters;
+  std::vector<std::vector<std::ptrdiff_t>> shifts;
+  for (Cluster& c : Clusters(ctx.gaps, skip, trial.frames)) {
+    auto s = Shifts(trial, ctx.gaps, c);
+    if (!s.empty() || c.gaps.size() == 1) {
+      clusters.push_back(std::move(c));
+      shifts.push_back(std::move(s));
       continue;
     }
-    const std::vector<std::size_t> starts = KnockoutStarts(trial, g);
-    if (starts.empty()) {
-      ctx.notes.push_back("auto: " + trial.labels[g.marker] + " frames " + std::to_string(g.first) + "-" +
-                          std::to_string(g.last) + ": no stretch of this marker with the gap's shape to test the "
-                          "candidates on; candidates tried in the listed order");
-      continue;
+    for (std::size_t i : c.gaps) {
+      Cluster single{
+          {i}, ctx.gaps[i].first, ctx.gaps[i].last, ctx.gaps[i].first == 0, ctx.gaps[i].last + 1 == trial.frames};
+      shifts.push_back(Shifts(trial, ctx.gaps, single));
+      clusters.push_back(std::move(single));
     }
-    std::seed_seq seed{static_cast<std::uint32_t>(ctx.options.auto_seed), static_cast<std::uint32_t>(i)};
+  }
+  for (std::size_t k = 0; k < clusters.size(); ++k)
+    if (shifts[k].empty())
+      for (std::size_t i : clusters[k].gaps)
+        ctx.notes.push_back("auto: " + trial.labels[ctx.gaps[i].marker] + " frames " +
+                            std::to_string(ctx.gaps[i].first) + "-" + std::to_string(ctx.gaps[i].last) +
+                            ": no stretch of the trial with the gap's shape to "
+                            "test the candidates on; candidates "
+                            "tried in the listed order");
+
+  // 2. The test trials of every round: copies placed greedily, preferring
+  // frames away from the trial's own
+  //    clusters and from the other copies of the same test trial (one frame
+  //    apart at least).
+  std::vector<TestTrial> tests;
+  auto overlaps = [](std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1) { return a0 <= b1 && b0 <= a1; };
+  for (int round = 0; round < ctx.options.auto_trials; ++round) {
+    std::seed_seq seed{static_cast<std::uint32_t>(ctx.options.auto_seed), static_cast<std::uint32_t>(round)};
     std::mt19937_64 rng(seed);
-    std::vector<double> squared(nc, 0.0);
-    std::vector<std::size_t> samples(nc, 0);
-    std::vector<bool> failed(nc, false);
-    const bool at_start = g.first == 0, at_end = g.last + 1 == trial.frames;
-    for (int k = 0; k < ctx.options.auto_trials; ++k) {
-      const std::size_t s = starts[rng() % starts.size()];
-      // The test trial: the whole input, or cropped so that the stretch touches its start or end.
-      const std::size_t lo = at_start ? s : 0, hi = at_end ? s + g.length() - 1 : trial.frames - 1;
-      const Trial truth = Crop(trial, lo, hi);
-      const Gap knocked{g.marker, s - lo, s - lo + g.length() - 1};
-      for (std::size_t c = 0; c < nc; ++c) {
-        if (failed[c]) continue;
-        if ((knocked.first == 0 || knocked.last + 1 == truth.frames) && !candidates[c].method->fills_edges) {
-          failed[c] = true;
-          continue;
+    const std::size_t first_test = tests.size();
+    for (std::size_t k = 0; k < clusters.size(); ++k) {
+      const Cluster& c = clusters[k];
+      if (shifts[k].empty()) continue;
+      auto copy_span = [&](std::ptrdiff_t shift) {
+        return std::make_pair(static_cast<std::size_t>(static_cast<std::ptrdiff_t>(c.first) + shift),
+                              static_cast<std::size_t>(static_cast<std::ptrdiff_t>(c.last) + shift));
+      };
+      auto clear_of_own = [&](std::ptrdiff_t shift) {
+        const auto [a, b] = copy_span(shift);
+        for (const Cluster& o : clusters)
+          if (overlaps(a, b, o.first, o.last)) return false;
+        return true;
+      };
+      // Among the places it may go, a copy goes near the cluster itself (one of the 4·auto_trials nearest, at
+      // random), where the movement is most like the gap's own.
+      auto pick = [&](std::vector<std::ptrdiff_t> from) {
+        std::stable_sort(from.begin(), from.end(),
+                         [](std::ptrdiff_t a, std::ptrdiff_t b) { return std::abs(a) < std::abs(b); });
+        const std::size_t near =
+            std::min<std::size_t>(from.size(), 4 * static_cast<std::size_t>(ctx.options.auto_trials));
+        return from[rng() % near];
+      };
+      if (c.at_start || c.at_end) {  // a test trial of its own, cropped at the copy
+        std::vector<std::ptrdiff_t> clear;
+        for (std::ptrdiff_t s : shifts[k])
+          if (clear_of_own(s)) clear.push_back(s);
+        const std::ptrdiff_t s = pick(clear.empty() ? shifts[k] : clear);
+        const auto [a, b] = copy_span(s);
+        tests.push_back({{{k, s, c.at_start ? a : 0, c.at_end ? b : trial.frames - 1}}, true});
+        continue;
+      }
+      bool placed = false;
+      for (int strict = 1; strict >= 0 && !placed; --strict)
+        for (std::size_t t = first_test; t < tests.size() && !placed; ++t) {
+          if (tests[t].cropped) continue;
+          std::vector<std::ptrdiff_t> fits;
+          for (std::ptrdiff_t s : shifts[k]) {
+            const auto [a, b] = copy_span(s);
+            bool ok = !strict || clear_of_own(s);
+            for (const Copy& o : tests[t].copies) {  // at least one frame between two copies
+              const std::size_t oa =
+                  static_cast<std::size_t>(static_cast<std::ptrdiff_t>(clusters[o.cluster].first) + o.shift);
+              const std::size_t ob =
+                  static_cast<std::size_t>(static_cast<std::ptrdiff_t>(clusters[o.cluster].last) + o.shift);
+              ok = ok && !overlaps(a, b + 1, oa, ob + 1);
+            }
+            if (ok) fits.push_back(s);
+          }
+          if (fits.empty()) continue;
+          tests[t].copies.push_back({k, pick(fits), 0, trial.frames - 1});
+          placed = true;
         }
-        Trial test = truth;
-        for (std::size_t f = knocked.first; f <= knocked.last; ++f) {
-          double* p = test.at(f, g.marker);
+      if (!placed) {
+        std::vector<std::ptrdiff_t> clear;
+        for (std::ptrdiff_t s : shifts[k])
+          if (clear_of_own(s)) clear.push_back(s);
+        tests.push_back({{{k, pick(clear.empty() ? shifts[k] : clear), 0, trial.frames - 1}}, false});
+      }
+    }
+  }
+
+  // 3. Every candidate fills every test trial; squared errors are summed per
+  // gap and candidate.
+  std::vector<std::vector<double>> squared(ng, std::vector<double>(nc, 0.0));
+  std::vector<std::vector<std::size_t>> samples(ng, std::vector<std::size_t>(nc, 0));
+  std::vector<std::vector<bool>> failed(ng, std::vector<bool>(nc, false));
+  for (std::size_t t = 0; t < tests.size(); ++t) {
+    const double begin = 0.9 * static_cast<double>(t) / static_cast<double>(tests.size());
+    const double end = 0.9 * static_cast<double>(t + 1) / static_cast<double>(tests.size());
+    if (!ctx.progress.Update(begin, "auto: testing candidates")) return;
+    const std::size_t lo = tests[t].copies.front().lo, hi = tests[t].copies.front().hi;
+    const Trial truth = Crop(trial, lo, hi);
+    Trial knocked_out = truth;
+    std::vector<Gap> copied;
+    std::vector<std::size_t> of_gap;
+    for (const Copy& copy : tests[t].copies)
+      for (std::size_t i : clusters[copy.cluster].gaps) {
+        const Gap& g = ctx.gaps[i];
+        const Gap moved{g.marker, static_cast<std::size_t>(static_cast<std::ptrdiff_t>(g.first) + copy.shift) - lo,
+                        static_cast<std::size_t>(static_cast<std::ptrdiff_t>(g.last) + copy.shift) - lo};
+        for (std::size_t f = moved.first; f <= moved.last; ++f) {
+          double* p = knocked_out.at(f, g.marker);
           p[0] = p[1] = p[2] = 0.0;
-          test.state[test.sample(f, g.marker)] = SampleState::kMissing;
+          knocked_out.state[knocked_out.sample(f, g.marker)] = SampleState::kMissing;
         }
-        const double slot = (end - begin) / static_cast<double>(ctx.options.auto_trials * nc);
-        const double from = begin + slot * static_cast<double>(static_cast<std::size_t>(k) * nc + c);
-        Progress sub = ctx.progress.Sub(from, from + slot);
-        if (!RunCandidate(candidates[c], test, {knocked}, ctx.calibration, sub)) return;
-        if (!FullyFilled(test, knocked)) {
-          failed[c] = true;
+        copied.push_back(moved);
+        of_gap.push_back(i);
+      }
+    const bool touches_edge = tests[t].cropped;
+    for (std::size_t c = 0; c < nc; ++c) {
+      if (touches_edge && !candidates[c].method->fills_edges) {
+        for (std::size_t i : of_gap) failed[i][c] = true;
+        continue;
+      }
+      Trial test = knocked_out;
+      const double slot = (end - begin) / static_cast<double>(nc);
+      Progress sub = ctx.progress.Sub(begin + slot * static_cast<double>(c), begin + slot * static_cast<double>(c + 1));
+      if (!RunCandidate(candidates[c], test, copied, ctx.calibration, sub)) return;
+      for (std::size_t j = 0; j < copied.size(); ++j) {
+        const std::size_t i = of_gap[j];
+        if (failed[i][c]) continue;
+        if (!FullyFilled(test, copied[j])) {
+          failed[i][c] = true;
           continue;
         }
-        for (std::size_t f = knocked.first; f <= knocked.last; ++f) {
+        for (std::size_t f = copied[j].first; f <= copied[j].last; ++f) {
           const Eigen::Vector3d e =
-              comparators::Position(test, f, g.marker) - comparators::Position(truth, f, g.marker);
-          squared[c] += e.squaredNorm() * mm * mm;
-          ++samples[c];
+              comparators::Position(test, f, copied[j].marker) - comparators::Position(truth, f, copied[j].marker);
+          squared[i][c] += e.squaredNorm() * mm * mm;
+          ++samples[i][c];
         }
       }
     }
-    for (std::size_t c = 0; c < nc; ++c)
-      if (!failed[c] && samples[c]) score[i][c] = std::sqrt(squared[c] / static_cast<double>(samples[c]));
   }
+  std::vector<std::vector<double>> score(ng, std::vector<double>(nc, kUntested));  // RMSE in mm per candidate
+  for (std::size_t i = 0; i < ng; ++i)
+    for (std::size_t c = 0; c < nc; ++c)
+      if (!failed[i][c] && samples[i][c]) score[i][c] = std::sqrt(squared[i][c] / static_cast<double>(samples[i][c]));
 
-  // 2. Fill each gap with its best candidate; a gap the best one cannot fill goes to the next, round by round.
-  //    Every candidate fills from the input, so no gap's estimate depends on another's.
+  // 4. Fill each gap with its best candidate; a gap the best one cannot fill
+  // goes to the next, round by round.
+  //    Every candidate fills from the input, so no gap's estimate depends on
+  //    another's.
   std::vector<std::vector<std::size_t>> order(ng);
   for (std::size_t i = 0; i < ng; ++i) {
     for (std::size_t c = 0; c < nc; ++c) order[i].push_back(c);
     std::stable_sort(order[i].begin(), order[i].end(),
                      [&](std::size_t a, std::size_t b) { return score[i][a] < score[i][b]; });
   }
-  const Trial input = Crop(trial, 0, trial.frames - 1);  // without the source file, which methods never read
+  const Trial input = Crop(trial, 0,
+                           trial.frames - 1);  // without the source file, which methods never read
   std::vector<bool> done(skip);
   std::vector<std::string> first_failure(ng);
   for (std::size_t round = 0; round < nc; ++round) {
@@ -224,7 +408,8 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
 
 MethodInfo AutoMethod() {
   return {"auto",
-          "per gap, the candidate (auto_methods) with the lowest error on knock-outs of the same shape in this trial",
+          "per gap, the candidate (auto_methods) with the lowest error on "
+          "knock-outs of the same shape in this trial",
           FillAuto, true};
 }
 
