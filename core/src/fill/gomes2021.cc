@@ -43,6 +43,7 @@ Plan PlanPasses(const Trial& trial, const FillOptions& o, const std::vector<Gap>
   plan.ukf.kappa = o.ukf_kappa;
   plan.pass.dt = plan.ukf.dt;
   plan.pass.measurement_error = plan.ukf.measurement_error;
+  plan.pass.rigid_principle = o.method == "gomes2021_rigid";  // its fourth principle; all else is gomes2021's
   return plan;
 }
 
@@ -83,11 +84,7 @@ bool FuseLookups(Trial& trial, const Plan& plan, const std::vector<Gap>& gaps, c
   return true;
 }
 
-}  // namespace gomes
-
-namespace {
-
-void FillGomes2021(Trial& trial, MethodContext& ctx) {
+void FillByPasses(Trial& trial, MethodContext& ctx) {
   if (!ctx.progress.Update(0.0, "auxiliary markers")) return;
   const gomes::Plan plan = gomes::MakePlan(trial, ctx.options, ctx.calibration, ctx.gaps);
   if (!ctx.progress.Update(0.05, "auxiliary markers")) return;
@@ -105,13 +102,13 @@ void FillGomes2021(Trial& trial, MethodContext& ctx) {
               ctx.options.fusion_steepness, ctx.progress);
 }
 
-}  // namespace
+}  // namespace gomes
 
 MethodInfo Gomes2021Method() {
   return {"gomes2021",
           "Gomes et al. 2021: auxiliary markers, per-marker UKF, least squares per frame, fused forward/backward "
           "passes (fills start and end gaps)",
-          FillGomes2021, true};
+          gomes::FillByPasses, true};
 }
 
 }  // namespace gapfill

@@ -51,4 +51,8 @@ using PassLookup = std::function<const double*(std::size_t sample)>;
 bool FuseLookups(Trial& trial, const Plan& plan, const std::vector<Gap>& gaps, const PassLookup* forward,
                  const PassLookup* backward, double fusion_steepness, Progress& progress);
 
+// The whole method, plan → passes → fusion, written into `trial` for ctx.gaps: the fill of `gomes2021`, and of
+// `gomes2021_rigid` (MakePlan turns its fourth principle on by the method's name).
+void FillByPasses(Trial& trial, MethodContext& ctx);
+
 }  // namespace gapfill::gomes

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "comparator_util.h"
 #include "frame_problem.h"
 #include "reconstruction_sets.h"
 
@@ -41,6 +42,41 @@ bool HasSaturatedDistance(const FrameProblem& problem, const Eigen::VectorXd& x,
   for (std::size_t k = 0; k < problem.distances.size(); ++k)
     if (std::abs(r[2 * k]) > 0.9973002039367398) return true;
   return false;
+}
+
+constexpr std::size_t kNoFrame = static_cast<std::size_t>(-1);
+
+// The fourth principle of gomes2021_rigid for marker i at frame f: the donors are the markers of A_i known at f
+// (measured, or solved earlier at f, and not a variable of this problem: `usable`) and present at the reference
+// frame `ref` (i's last measured frame in the pass); with at least three of them, not on a line, their
+// least-squares rigid motion from ref to f (Kabsch) carries i's position at ref to q_i(f). The term's scale is the
+// donors' own misfit (RMS of |R·d(ref) + t − d(f)|, how far from rigid they moved), with the error of the four
+// or more positions involved, ε·√2, added in quadrature. Returns false (no term) when there are too few donors.
+template <typename Usable>
+bool RigidPrediction(const std::vector<double>& xyz, const std::vector<std::uint8_t>& present, std::size_t n,
+                     std::size_t i, std::size_t f, std::size_t ref, const std::vector<std::size_t>& aux_i,
+                     double eps, Usable usable, Eigen::MatrixX3d& from, Eigen::MatrixX3d& to, RigidTerm& term) {
+  if (ref == kNoFrame) return false;
+  std::size_t k = 0;
+  from.resize(static_cast<Eigen::Index>(aux_i.size()), 3);
+  to.resize(static_cast<Eigen::Index>(aux_i.size()), 3);
+  for (std::size_t j : aux_i) {
+    if (!usable(j) || !present[f * n + j] || !present[ref * n + j]) continue;
+    from.row(static_cast<Eigen::Index>(k)) = Point(xyz, ref * n + j).transpose();
+    to.row(static_cast<Eigen::Index>(k)) = Point(xyz, f * n + j).transpose();
+    ++k;
+  }
+  if (k < 3) return false;
+  from.conservativeResize(static_cast<Eigen::Index>(k), 3);
+  to.conservativeResize(static_cast<Eigen::Index>(k), 3);
+  if (comparators::SpreadAcrossLine(from) < 2.0 * eps) return false;  // the rotation about the line is free
+  const comparators::RigidMotion motion = comparators::FitRigidMotion(from, to);
+  double misfit2 = 0.0;
+  for (Eigen::Index r = 0; r < from.rows(); ++r)
+    misfit2 += (motion.Apply(from.row(r).transpose()) - to.row(r).transpose()).squaredNorm();
+  term.target = motion.Apply(Point(xyz, ref * n + i));
+  term.scale = std::sqrt(misfit2 / static_cast<double>(k) + 2.0 * eps * eps);
+  return true;
 }
 
 }  // namespace
@@ -136,6 +172,9 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
   FrameProblem problem, distance_only;
   Eigen::VectorXd x, start;
   std::vector<double> scratch;
+  // gomes2021_rigid: each marker's last measured frame so far in the pass (the fourth principle's reference).
+  std::vector<std::size_t> last_measured(n, kNoFrame);
+  Eigen::MatrixX3d rigid_from, rigid_to;
   const Eigen::Matrix3d& transition = gain.Transition();
 
   const std::size_t count = forward ? stop_frame + 1 : frames - stop_frame;
@@ -172,6 +211,7 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
         problem.variables = static_cast<int>(group.size());
         problem.distances.clear();
         problem.motions.clear();
+        problem.rigids.clear();
         x.resize(3 * static_cast<Eigen::Index>(group.size()));
         // The explain API's probe: this group holds the probed sample.
         const bool probing = probe && f == probe->frame &&
@@ -228,6 +268,17 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
           motion.scale = std::sqrt(own * own + std::min(variance[i], 1e8 * eps * eps));
           problem.motions.push_back(motion);
           if (probing) probe->donors.push_back({h, best->ratio.mean, best->ratio.sd(), step_h});
+        }
+        // The fourth principle (gomes2021_rigid); where it exists its prediction is also the initial guess.
+        for (std::size_t v = 0; settings.rigid_principle && v < group.size(); ++v) {
+          RigidTerm rigid;
+          rigid.marker = static_cast<int>(v);
+          const auto usable = [&](std::size_t j) { return variable_of(j) < 0; };
+          if (!RigidPrediction(result.xyz, present, n, group[v], f, last_measured[group[v]], aux[group[v]], eps,
+                               usable, rigid_from, rigid_to, rigid))
+            continue;
+          problem.rigids.push_back(rigid);
+          x.segment<3>(3 * v) = rigid.target;
         }
         start = x;
         if (problem.RawResidualCount() == 0) {
@@ -291,6 +342,9 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
     }
 
     variance.swap(variance_now);
+    if (settings.rigid_principle)
+      for (std::size_t m = 0; m < n; ++m)
+        if (trial.state[f * n + m] != SampleState::kMissing) last_measured[m] = f;
 
     // 4. Every present marker's filter is updated with position, velocity and acceleration (finite differences in
     // the pass direction; 0 where the previous samples are missing), measured or estimated (§3.1.2).

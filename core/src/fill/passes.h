@@ -29,6 +29,8 @@ struct PassSettings {
   double dt = 1.0 / 120.0;          // s
   double measurement_error = 0.5;   // ε in the trial's units: the floor of σ_dij and of Eq. 8's scale; per-frame
                                     // displacements below it give no velocity ratio (§3.2.2)
+  // gomes2021_rigid's fourth principle (a RigidTerm per estimated marker, docs/algorithm.md): off for gomes2021.
+  bool rigid_principle = false;
 };
 
 // Counters for benchmarks and tests (deterministic: no clocks).
