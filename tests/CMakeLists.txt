@@ -19,6 +19,7 @@ target_compile_definitions(core_tests PRIVATE GAPFILL_SHARED_DATA="${GAPFILL_SHA
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_subdirectory(fuzz)
+add_subdirectory(limits)  # the readers' memory limits (its own executable: it replaces operator new)
 
 # The CLI, end to end: exit codes and messages.
 if(TARGET gapfill)

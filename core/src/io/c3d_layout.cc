@@ -210,11 +210,11 @@ std::vector<Parameter> ParseParameters(ByteSpan bytes, const Codec& codec, std::
       Fail("parameter section: the record at byte " + std::to_string(pos) + " is cut off by the end of the file");
     const std::string name = UpperAscii(TrimBlanks(std::string(reinterpret_cast<const char*>(b + pos + 2), n)));
     // The offset is unsigned 16-bit (records may exceed 32767 bytes), so it can only point forward; a value that
-    // was meant as negative lands past the end of the file and is reported as a loop.
+    // was meant as negative lands past the end of the section (or of the file) and is reported as a loop.
     const std::uint16_t offset = codec.U16(b + offset_pos);
     const std::size_t next = offset == 0 ? 0 : offset_pos + offset;
     const std::string here = "parameter section: record \"" + name + "\" at byte " + std::to_string(pos);
-    if (next != 0 && next > size) {
+    if (next != 0 && (next > size || (next > stop && static_cast<std::int16_t>(offset) < 0))) {
       if (static_cast<std::int16_t>(offset) < 0)
         Fail(here + ": its offset to the next record is " + std::to_string(static_cast<std::int16_t>(offset)) +
              ", pointing back into the section (a loop)");

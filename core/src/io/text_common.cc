@@ -18,6 +18,9 @@ Lines SplitLines(ByteSpan bytes) {
   if (n >= 3 && static_cast<unsigned char>(data[0]) == 0xEF && static_cast<unsigned char>(data[1]) == 0xBB &&
       static_cast<unsigned char>(data[2]) == 0xBF)
     pos = 3;
+  // One entry per line, sized once: a growing table would briefly hold its old and new storage (a file of only
+  // line breaks would cost ~48 bytes per input byte instead of 24).
+  out.lines.reserve(static_cast<std::size_t>(std::count(data + pos, data + n, '\n')) + 1);
   std::size_t number = 1;
   while (pos < n) {
     const void* found = std::memchr(data + pos, '\n', n - pos);
