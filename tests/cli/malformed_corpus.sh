@@ -24,6 +24,6 @@ while IFS=$'\t' read -r name status message; do
   fi
   checked=$((checked + 1))
 done <"$here/EXPECTED.tsv"
-[ "$checked" -ge 27 ] || { echo "FAIL: only $checked files checked"; fail=1; }
+[ "$checked" -ge 29 ] || { echo "FAIL: only $checked files checked"; fail=1; }
 [ $fail = 0 ] && echo "malformed corpus: $checked files, each with its message"
 exit $fail

@@ -127,6 +127,12 @@ int main(int argc, char** argv) {
          // The first record's "next" offset points back at itself.
          const std::size_t p = 512 + 4, len = std::abs(static_cast<std::int8_t>(b[p]));
          PutInt16(b, p + 2 + len, static_cast<std::int16_t>(-static_cast<int>(2 + len))); }); }},
+      {"c3d_parameter_overlap.c3d", [&] { return patched([&](Bytes& b) {
+         // POINT:LABELS (char, dims [length, 8]) claims 9 labels: its values run into the next record.
+         if (auto at = FindParameterData(b, "POINT", "LABELS")) b[at - 1] = 9; }); }},
+      {"c3d_parameter_absurd_dims.c3d", [&] { return patched([&](Bytes& b) {
+         // POINT:LABELS claims 255 x 255 characters, far more than the whole file.
+         if (auto at = FindParameterData(b, "POINT", "LABELS")) b[at - 2] = b[at - 1] = 255; }); }},
       {"c3d_zero_markers.c3d", [&] { return patched([&](Bytes& b) {
          PutInt16(b, 2, 0);
          if (auto at = FindParameterData(b, "POINT", "USED")) PutInt16(b, at, 0); }); }},
