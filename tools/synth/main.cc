@@ -1,5 +1,6 @@
 // gapfill-synth: writes the synthetic walker (walker.h) as a trial file.
-//   gapfill-synth [--frames N] [--rate R] [--seed S] [--gaps] -o OUT.c3d|.csv|.trc|.tsv
+//   gapfill-synth [--frames N] [--rate R] [--seed S] [--markers M] [--gaps] -o OUT.c3d|.csv|.trc|.tsv
+// --markers M (41-1000) adds cluster markers fixed to the body segments (AddClusterMarkers), for big trials.
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -12,11 +13,11 @@
 namespace {
 
 constexpr const char* kUsage =
-    "gapfill-synth [--frames N] [--rate R] [--seed S] [--gaps] -o OUT   (OUT: .c3d, .csv, .trc or .tsv)";
+    "gapfill-synth [--frames N] [--rate R] [--seed S] [--markers M] [--gaps] -o OUT   (OUT: .c3d, .csv, .trc or .tsv)";
 
 int Run(const std::vector<std::string>& argv) {
   using namespace gapfill;
-  const cli::Args args = cli::ParseArgs(argv, {"frames", "rate", "seed", "output"}, {"gaps", "help"});
+  const cli::Args args = cli::ParseArgs(argv, {"frames", "rate", "seed", "markers", "output"}, {"gaps", "help"});
   if (args.has("help")) {
     std::printf("usage: %s\n", kUsage);
     return cli::kOk;
@@ -33,6 +34,11 @@ int Run(const std::vector<std::string>& argv) {
   const std::string out = args.require("output");
   Trial trial = synth::MakeWalker(o);
   if (args.has("gaps")) synth::AddOcclusionGaps(trial, o.seed);
+  if (args.has("markers")) {
+    const long markers = args.integer("markers", 41);
+    if (markers < 41 || markers > 1000) cli::Usage("--markers: must be in [41, 1000] (the walker has 41)");
+    synth::AddClusterMarkers(trial, static_cast<std::size_t>(markers), o.seed);
+  }
   cli::WriteTrialFile(trial, out);
   return cli::kOk;
 }

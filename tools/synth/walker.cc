@@ -321,4 +321,66 @@ std::vector<Gap> AddOcclusionGaps(Trial& trial, std::uint64_t seed) {
   return gaps;
 }
 
+void AddClusterMarkers(Trial& trial, std::size_t markers, std::uint64_t seed) {
+  const std::size_t have = trial.markers();
+  if (markers < have || markers > 1000)
+    throw Error(ErrorKind::kInvalidOptions, "walker clusters: " + std::to_string(markers) + " markers: must be in [" +
+                                                std::to_string(have) + ", 1000]");
+  struct Segment {
+    const char* name;
+    const char* a;
+    const char* b;
+    const char* c;
+  };
+  static const Segment kSegments[] = {
+      // Segments with three markers that move together (the thigh has only two of its own: none there).
+      {"PELVIS", "LFWT", "RFWT", "LBWT"}, {"TRUNK", "C7", "CLAV", "T10"},      {"HEAD", "LFHD", "RFHD", "LBHD"},
+      {"LSHANK", "LSHN", "LKNE", "LANK"}, {"RSHANK", "RSHN", "RKNE", "RANK"},  {"LFOOT", "LHEE", "LTOE", "LMT5"},
+      {"RFOOT", "RHEE", "RTOE", "RMT5"},  {"LFARM", "LFRM", "LWRA", "LELB"},   {"RFARM", "RFRM", "RWRA", "RELB"},
+      {"LUARM", "LUPA", "LELB", "LSHO"},  {"RUARM", "RUPA", "RELB", "RSHO"}};
+  constexpr std::size_t kSegmentCount = sizeof kSegments / sizeof kSegments[0];
+  auto index = [&](const char* label) {
+    const auto m = FindMarker(trial, label);
+    if (!m) throw Error(ErrorKind::kInvalidOptions, std::string("walker clusters: the trial has no marker ") + label);
+    return *m;
+  };
+  struct Extra {
+    std::size_t a, b, c;
+    Vector3d offset;  // in the segment's frame
+  };
+  SplitMix64 rng(seed ^ 0xbb67ae8584caa73bULL);
+  std::vector<Extra> extra;
+  std::vector<std::string> labels = trial.labels;
+  std::vector<std::size_t> per_segment(kSegmentCount, 0);
+  for (std::size_t k = 0; have + k < markers; ++k) {
+    const std::size_t s = k % kSegmentCount;
+    const Segment& g = kSegments[s];
+    Vector3d dir(2.0 * rng.Uniform() - 1.0, 2.0 * rng.Uniform() - 1.0, 2.0 * rng.Uniform() - 1.0);
+    if (dir.norm() < 1e-3) dir = Vector3d::UnitX();
+    extra.push_back({index(g.a), index(g.b), index(g.c), (40.0 + 50.0 * rng.Uniform()) * dir.normalized()});
+    labels.push_back(std::string(g.name) + std::to_string(++per_segment[s]));
+  }
+  Trial out = MakeEmptyTrial(labels, trial.frames, trial.rate, trial.units);
+  out.first_frame = trial.first_frame;
+  for (std::size_t f = 0; f < trial.frames; ++f) {
+    for (std::size_t m = 0; m < have; ++m) {
+      std::copy(trial.at(f, m), trial.at(f, m) + 3, out.at(f, m));
+      out.state[out.sample(f, m)] = trial.state_at(f, m);
+    }
+    for (std::size_t k = 0; k < extra.size(); ++k) {
+      const Extra& e = extra[k];
+      if (!trial.present(f, e.a) || !trial.present(f, e.b) || !trial.present(f, e.c)) continue;
+      const Vector3d pa(trial.at(f, e.a)), pb(trial.at(f, e.b)), pc(trial.at(f, e.c));
+      const Vector3d centre = (pa + pb + pc) / 3.0;
+      const Vector3d x = (pb - pa).normalized();
+      const Vector3d y = ((pc - pa) - (pc - pa).dot(x) * x).normalized();
+      const Vector3d q = centre + e.offset.x() * x + e.offset.y() * y + e.offset.z() * x.cross(y);
+      double* p = out.at(f, have + k);
+      for (int i = 0; i < 3; ++i) p[i] = q[i] + 0.2 * Gaussian(rng);
+      out.state[out.sample(f, have + k)] = SampleState::kMeasured;
+    }
+  }
+  trial = std::move(out);
+}
+
 }  // namespace gapfill::synth

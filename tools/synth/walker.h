@@ -42,4 +42,13 @@ Trial MakeWalker(const WalkerOptions& options);
 // or without the walker's labels.
 std::vector<Gap> AddOcclusionGaps(Trial& trial, std::uint64_t seed);
 
+// Adds technical cluster markers until the trial has `markers` markers (for big-trial runs: the walker has 41).
+// Each extra marker is fixed to one of 11 body segments, in the frame of three of that segment's markers
+// (origin at their centroid, axes by Gram-Schmidt), at a seeded offset 40-90 mm from the centroid, plus 0.2 mm
+// white noise: so it moves rigidly with its segment as a real cluster marker does. Labels "<segment><n>", e.g.
+// "LSHANK1", "PELVIS3"; the segments take turns. A sample is missing when one of its three markers is.
+// Throws Error(kInvalidOptions) when `markers` is below the trial's count or above 1000, or the trial lacks the
+// walker's labels.
+void AddClusterMarkers(Trial& trial, std::size_t markers, std::uint64_t seed);
+
 }  // namespace gapfill::synth
