@@ -220,6 +220,18 @@ TEST(DataSafety, EveryWriterRefusesATrialItCouldNotGiveBack) {
   label.file_labels[2] = label.labels[2] = "LF\nHD";
   for (FileFormat f : formats)
     if (f != FileFormat::kC3d) EXPECT_THROW(WriteTrial(label, f), Error) << FormatName(f);
+  // A control character (a C3D label may hold NUL bytes): the text readers refuse it, so the writers must
+  // (found by fuzz_roundtrip: tests/fuzz/corpus/regressions/).
+  label.file_labels[2] = label.labels[2] = std::string("LA\0HD", 5);
+  for (FileFormat f : formats)
+    if (f != FileFormat::kC3d) {
+      try {
+        WriteTrial(label, f);
+        ADD_FAILURE() << FormatName(f) << " wrote a label holding NUL";
+      } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("(it holds the control character 0x00)"), std::string::npos) << e.what();
+      }
+    }
   // C3D stores float32: a value beyond its range cannot be written (it would read back as infinity).
   Trial huge = walker;
   huge.at(5, 0)[0] = 1e39;

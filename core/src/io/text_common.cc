@@ -418,6 +418,18 @@ void CheckWritable(const Trial& trial, char separator, bool quote_ok, std::strin
       throw Error(ErrorKind::kUnsupported, "the label " + Quote(l) + " cannot be written in " +
                                                std::string(format_name) +
                                                (l.empty() ? " (it is empty)" : " (it holds a line break or separator)"));
+    // The text readers refuse control characters in labels (CheckLabel), so a file holding one would not read
+    // back; a C3D label may carry them (fixed-width bytes).
+    for (char c : l) {
+      const auto u = static_cast<unsigned char>(c);
+      if (u < 0x20 || u == 0x7F) {
+        char code[8];
+        std::snprintf(code, sizeof code, "0x%02X", u);
+        throw Error(ErrorKind::kUnsupported, "the label " + Quote(l) + " cannot be written in " +
+                                                 std::string(format_name) + " (it holds the control character " +
+                                                 code + ")");
+      }
+    }
   }
 }
 
