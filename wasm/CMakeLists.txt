@@ -22,8 +22,11 @@ target_link_libraries(gapfill_bindings PRIVATE gapfill_core)
 target_compile_definitions(gapfill_bindings PRIVATE GAPFILL_VERSION="${PROJECT_VERSION}")
 target_compile_options(gapfill_bindings PRIVATE -Wall -Wextra)
 
+# MAXIMUM_MEMORY=4GB (the wasm32 limit; the default is 2 GB): a 30-minute, 100-marker, 120 Hz trial is 518 MB of
+# doubles, and the worker's session holds the loaded trial, the fill's base and its result, with the source file
+# inside each (docs/results.md, Robustness).
 set(gapfill_module_link --bind -O3 -sMODULARIZE=1 -sEXPORT_NAME=createGapfillCore -sALLOW_MEMORY_GROWTH=1
-                        -sENVIRONMENT=web,worker -sFILESYSTEM=0)
+                        -sMAXIMUM_MEMORY=4GB -sENVIRONMENT=web,worker -sFILESYSTEM=0)
 function(gapfill_wasm_module name suffix)
   add_executable(${name} $<TARGET_OBJECTS:gapfill_bindings>)
   set_target_properties(${name} PROPERTIES SUFFIX ${suffix} RUNTIME_OUTPUT_DIRECTORY ${GAPFILL_WASM_DIST})
