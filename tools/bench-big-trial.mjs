@@ -9,8 +9,9 @@
 // Memory, sampled every 250 ms from /proc (the page and its dedicated worker share one renderer process):
 //   renderer RSS     VmRSS of each renderer process of this Chromium (found as descendants of the browser that
 //                    this script launched), and its VmHWM (the kernel's peak RSS) at the end;
-//   worker heap      resident bytes of the renderer's WebAssembly memory reservations (mappings of 4 GiB and more:
-//                    V8 reserves such a region, with guard pages, for each wasm memory; only the worker has one);
+//   worker heap      the worker's WebAssembly memory in bytes after each phase (self.gapfillHeapBytes() of
+//                    wasm/worker.js; the memory only grows, so it is the peak), and the resident bytes of V8's
+//                    large anonymous reservations (the sandbox holding wasm memory and array buffers) sampled;
 //   page JS heap     JSHeapUsedSize of the page's isolate (CDP Performance.getMetrics).
 // Needs build/web with the engine (tools/build-web after the wasm preset) and /usr/bin/chromium.
 import fs from 'node:fs';
@@ -55,13 +56,22 @@ function renderers() {
   return out;
 }
 const statusKb = (pid, key) => { const m = new RegExp(`^${key}:\\s+(\\d+) kB`, 'm').exec(readProc(pid, 'status')); return m ? Number(m[1]) * 1024 : 0; };
-// Resident bytes of the mappings of at least 4 GiB (the WebAssembly memory reservations).
+// Resident bytes of runs of adjacent anonymous mappings spanning at least 6 GiB (V8's reservations for wasm memory
+// and, with its sandbox, array buffers; the JS heap's 4 GiB pointer-compression cage is not counted).
 function wasmResident(pid) {
-  let total = 0, size = 0;
+  const maps = [];
   for (const line of readProc(pid, 'smaps').split('\n')) {
     let m;
-    if ((m = /^Size:\s+(\d+) kB/.exec(line))) size = Number(m[1]) * 1024;
-    else if ((m = /^Rss:\s+(\d+) kB/.exec(line)) && size >= 4 * 1024 * MiB) total += Number(m[1]) * 1024;
+    if ((m = /^([0-9a-f]+)-([0-9a-f]+) \S+ \S+ \S+ (\d+)\s*(.*)$/.exec(line))) {
+      maps.push({ start: BigInt(`0x${m[1]}`), end: BigInt(`0x${m[2]}`), anonymous: m[3] === '0' && !m[4], rss: 0 });
+    } else if ((m = /^Rss:\s+(\d+) kB/.exec(line)) && maps.length) maps[maps.length - 1].rss = Number(m[1]) * 1024;
+  }
+  let total = 0;
+  for (let i = 0; i < maps.length;) {
+    let j = i, rss = 0;
+    while (j < maps.length && maps[j].anonymous && (j === i || maps[j].start === maps[j - 1].end)) rss += maps[j++].rss;
+    if (j > i && maps[j - 1].end - maps[i].start >= 6n * 1024n ** 3n) total += rss;
+    i = Math.max(j, i + 1);
   }
   return total;
 }
@@ -106,6 +116,8 @@ async function timed(name, start, done) {
   const seconds = (performance.now() - t0) / 1000;
   await sample();
   const s = await state();
+  const worker = page.workers()[0];
+  s.workerHeapMiB = worker ? Math.round((await worker.evaluate(() => self.gapfillHeapBytes?.() ?? 0)) / MiB) : null;
   results.phases.push({ phase: name, seconds: Number(seconds.toFixed(2)), state: s });
   console.log(`${name}: ${seconds.toFixed(1)} s`, JSON.stringify(s));
   return s;
@@ -136,7 +148,7 @@ sampling = false;
 await sampler;
 results.peakRendererHwm = renderers().reduce((n, p) => n + statusKb(p, 'VmHWM'), 0);
 results.peaks = Object.fromEntries(Object.entries(peaks).map(([k, v]) => [k, { rendererRssMiB: Math.round(v.rss / MiB),
-  workerWasmMiB: Math.round(v.wasm / MiB), pageJsHeapMiB: Math.round(v.jsHeap / MiB) }]));
+  largeReservationsResidentMiB: Math.round(v.wasm / MiB), pageJsHeapMiB: Math.round(v.jsHeap / MiB) }]));
 results.peakRendererHwmMiB = Math.round(results.peakRendererHwm / MiB);
 results.pageErrors = errors;
 console.log(JSON.stringify(results, null, 2));

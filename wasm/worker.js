@@ -136,6 +136,8 @@ export function serve(scope, loadCore) {
   let core = null;
   let queue = Promise.resolve();
   const post = (message) => scope.postMessage(message, transferablesOf(message));
+  // For tools/bench-big-trial.mjs: the WebAssembly heap in bytes (it only grows, so this is its peak so far).
+  scope.gapfillHeapBytes = () => core?.HEAPU8?.length ?? 0;
   const answer = async (request) => {
     try {
       core ??= await loadCore();
