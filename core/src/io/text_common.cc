@@ -18,6 +18,9 @@ Lines SplitLines(ByteSpan bytes) {
   if (n >= 3 && static_cast<unsigned char>(data[0]) == 0xEF && static_cast<unsigned char>(data[1]) == 0xBB &&
       static_cast<unsigned char>(data[2]) == 0xBF)
     pos = 3;
+  // One entry per line, sized once: a growing table would briefly hold its old and new storage (a file of only
+  // line breaks would cost ~48 bytes per input byte instead of 24).
+  out.lines.reserve(static_cast<std::size_t>(std::count(data + pos, data + n, '\n')) + 1);
   std::size_t number = 1;
   while (pos < n) {
     const void* found = std::memchr(data + pos, '\n', n - pos);
@@ -415,6 +418,18 @@ void CheckWritable(const Trial& trial, char separator, bool quote_ok, std::strin
       throw Error(ErrorKind::kUnsupported, "the label " + Quote(l) + " cannot be written in " +
                                                std::string(format_name) +
                                                (l.empty() ? " (it is empty)" : " (it holds a line break or separator)"));
+    // The text readers refuse control characters in labels (CheckLabel), so a file holding one would not read
+    // back; a C3D label may carry them (fixed-width bytes).
+    for (char c : l) {
+      const auto u = static_cast<unsigned char>(c);
+      if (u < 0x20 || u == 0x7F) {
+        char code[8];
+        std::snprintf(code, sizeof code, "0x%02X", u);
+        throw Error(ErrorKind::kUnsupported, "the label " + Quote(l) + " cannot be written in " +
+                                                 std::string(format_name) + " (it holds the control character " +
+                                                 code + ")");
+      }
+    }
   }
 }
 
