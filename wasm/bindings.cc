@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <limits>
 #include <new>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,8 +40,11 @@ using gapfill::Trial;
 
 // What one worker holds. `loaded` is the trial as read; `base` is what a fill starts from (the loaded trial, or
 // after knockout() the loaded trial with samples removed); `current` is the latest result (what write() writes).
+// The three share one immutable trial until one of them changes (a trial of 216,000 frames × 100 markers is
+// 0.9 GB with its source file; three copies of it would not leave room in the module's 4 GB for a fill).
+using SharedTrial = std::shared_ptr<const Trial>;
 struct Session {
-  std::optional<Trial> loaded, base, current;
+  SharedTrial loaded, base, current;
   std::string name;
   std::optional<gapfill::KnockoutMask> mask;  // set by knockout(), cleared by load() and undo()
 };
@@ -281,7 +285,7 @@ val Load(const val& bytes, const std::string& name, bool float64) {
     const auto data = emscripten::convertJSArrayToNumberVector<std::uint8_t>(bytes);
     Trial t = gapfill::ReadTrial(data);
     Session& s = TheSession();
-    s.loaded = std::move(t);
+    s.loaded = std::make_shared<const Trial>(std::move(t));
     s.base = s.loaded;
     s.current = s.loaded;
     s.name = name;
@@ -308,7 +312,7 @@ val FillTrial(const val& options, bool from_current, const val& progress, bool f
     Session& s = TheSession();
     if (!s.current) NothingLoaded();
     gapfill::FillResult result = gapfill::Fill(from_current ? *s.current : *s.base, o, ProgressFrom(progress));
-    if (!result.report.cancelled) s.current = std::move(result.trial);
+    if (!result.report.cancelled) s.current = std::make_shared<const Trial>(std::move(result.trial));
     val r = TrialValue(*s.current, float64);
     r.set("report", ReportValue(result.report, *s.current));
     return r;
@@ -410,8 +414,8 @@ val KnockoutTrial(const val& spec, bool float64) {
     const gapfill::KnockoutSpec k = KnockoutSpecFrom(spec, SizeField(spec, "length", 60), SizeField(spec, "markers", 1),
                                                      SizeField(spec, "seed", 1));
     gapfill::KnockoutMask mask = gapfill::Knockout(t, k);
-    s.base = t;
-    s.current = std::move(t);
+    s.base = std::make_shared<const Trial>(std::move(t));
+    s.current = s.base;
     val r = TrialValue(*s.current, float64);
     r.set("mask", CopyToJs("Uint8Array", mask.removed.data(), mask.removed.size()));
     val chosen = val::array();
@@ -787,7 +791,7 @@ val FusePasses(const val& options, const val& forward, const val& backward, cons
     if (!backward.isNull() && !backward.isUndefined()) b = PassFrom(backward, "backward");
     gapfill::FillResult result =
         gapfill::FuseFillPasses(*s.base, o, f ? &*f : nullptr, b ? &*b : nullptr, ProgressFrom(progress));
-    if (!result.report.cancelled) s.current = std::move(result.trial);
+    if (!result.report.cancelled) s.current = std::make_shared<const Trial>(std::move(result.trial));
     val r = TrialValue(*s.current, float64);
     r.set("report", ReportValue(result.report, *s.current));
     return r;
