@@ -22,7 +22,12 @@ export function installFileInput({ overlay, input, onFiles }) {
     e.preventDefault();
     depth = 0;
     overlay.hidden = true;
-    const files = [...(e.dataTransfer?.files || [])].filter((f) => f.size > 0 || f.type !== '');
+    // A dropped folder arrives as an untyped 0-byte File; only its entry tells it from an empty file, which must
+    // reach the engine and get its message ("the file is empty") instead of vanishing.
+    const items = [...(e.dataTransfer?.items || [])].filter((it) => it.kind === 'file');
+    const files = items.length
+      ? items.filter((it) => !(it.webkitGetAsEntry && it.webkitGetAsEntry()?.isDirectory)).map((it) => it.getAsFile()).filter(Boolean)
+      : [...(e.dataTransfer?.files || [])];
     if (files.length) onFiles(files);
   });
   input.addEventListener('change', () => {

@@ -51,10 +51,7 @@ test('every malformed file gets its clear, specific message in the page, or load
     const bytes = fs.readFileSync(path.join(corpus, e.name));
     t.diagnostic(`dropping ${e.name}`);
     const before = await page.evaluate(() => window.gapfill.state.messages.length);
-    if (bytes.length) await dropFiles(page, [{ name: e.name, bytes }]);
-    // An empty file through the file picker: web/drop.js drops size-0 untyped entries from a drop (it cannot
-    // tell them from folders), so that path never reaches the engine.
-    else await page.setInputFiles('#file-input', { name: e.name, mimeType: 'application/octet-stream', buffer: bytes });
+    await dropFiles(page, [{ name: e.name, bytes }]);  // the empty file too: a drop tells it from a folder
     await page.waitForFunction((n) => window.gapfill.state.files.length === n
       && window.gapfill.state.files[n - 1].status !== 'not loaded', i + 1, { timeout: 60000 });
     await idle(page);

@@ -54,7 +54,7 @@ export function stepText(step, f) {
     case 5: return {
       title: 'The answer', refs: '§3.1.2 (Eqs. 1–4), §3.2.2',
       paragraphs: [
-        `The unscented Kalman filter (Eqs. 1–4) predicts where ${f.label} goes from its own recent motion: that is the starting guess (cyan). The least-squares solver (Ceres, with a soft absolute-value loss) moves it step by step (white path) to where the terms of Eqs. 5, 8 and 9 are smallest together: the ${f.direction} pass's estimate.`,
+        `The unscented Kalman filter (Eqs. 1–4) predicts where ${f.label} goes from its own recent motion: that is the starting guess (cyan). The least-squares solver (Levenberg–Marquardt as Ceres's TinySolver runs it, with the soft-L1 loss the paper used) moves it step by step (white path) to where the terms of Eqs. 5, 8 and 9 are smallest together: the ${f.direction} pass's estimate.`,
         f.truthKnown ? `The true position (green) was measured and removed for this lesson, so the error is known: ${f.error} for the final estimate, which fuses both passes (step 6).` : 'This sample was never measured, so its true position is unknown: the lesson shows where the filler puts it and why, but no error.',
         'Switch principles off to see what each contributes: the worker solves this frame again with only the principles left on, from the same starting guess (magenta point).',
       ],
