@@ -111,8 +111,12 @@ export class WorkerBridge {
       this.queue.push({ message, transfer, onProgress, resolve, reject });
       this.pump();
     });
-    if (message.type === 'knockout' || message.type === 'undo') {
-      reply.then(() => { this.knockedOut = message.type === 'knockout' ? message.spec : null; this.syncHelper(); }, () => {});
+    // The helper follows once this worker has accepted the change; helperLoaded is replaced now, so a two-worker
+    // fill asked for before that reply waits for the helper to follow too.
+    if (this.helper && (message.type === 'knockout' || message.type === 'undo')) {
+      const accepted = reply.then(() => { this.knockedOut = message.type === 'knockout' ? message.spec : null; return true; },
+        () => false);
+      this.syncHelper(accepted);
     }
     return reply;
   }
@@ -121,12 +125,16 @@ export class WorkerBridge {
   // trial by their fingerprint). A knockout starts from the trial as loaded and is deterministic by its seed, so
   // the helper repeats this worker's last accepted knockout (or undoes one) after every change: a knockout, an
   // undo, a restart of either worker. helperLoaded resolves true once the helper holds the same trial.
-  syncHelper() {
+  // `after` (optional): a promise of whether this worker accepted a change; nothing changed when it did not.
+  syncHelper(after = Promise.resolve(true)) {
     const helper = this.helper;
     if (!helper) return;
-    const step = this.knockedOut ? { type: 'knockout', spec: this.knockedOut } : { type: 'undo' };
-    this.helperLoaded = this.helperLoaded.then((holds) =>
-      holds && this.helper === helper ? helper.request(step).then(() => this.helper === helper, () => false) : false);
+    this.helperLoaded = Promise.all([this.helperLoaded, after]).then(([holds, changed]) => {
+      if (!holds || this.helper !== helper) return false;
+      if (!changed) return true;
+      const step = this.knockedOut ? { type: 'knockout', spec: this.knockedOut } : { type: 'undo' };
+      return helper.request(step).then(() => this.helper === helper, () => false);
+    });
   }
 
   // Loads a file; the bridge keeps a copy of the bytes so it can reload the trial into a restarted worker. The

@@ -112,6 +112,36 @@ test('with two cores a gomes2021 fill runs in two workers and equals the one-wor
   await context.close();
 });
 
+test('a knockout is followed by the helper worker: a two-worker fill asked for at once fills the knocked-out trial, as one worker does', { skip: noEngine }, async (t) => {
+  const opened = await pageWithTrial(t);
+  if (!opened) return;
+  const { page, context, errors } = opened;
+  const run = (parallel) => page.evaluate(async (parallel) => {
+    const b = window.gapfill.bridge;
+    b.parallel = parallel;
+    const before = b.splitFills;
+    // Not awaited before the fill: the fill must still run on the knocked-out trial in both workers.
+    const knocked = b.request({ type: 'knockout', spec: { length: 120, markers: 3, where: 'middle', seed: 5 } });
+    const filled = b.fill({ method: 'gomes2021' });
+    const k = await knocked;
+    const f = await filled;
+    const measured = await b.request({ type: 'metrics' });
+    return { split: b.splitFills - before, removed: k.mask.reduce((a, v) => a + v, 0), filled: f.report.samplesFilled,
+      rmse: measured.rmseMarkerMm, unfilled: measured.unfilledSamples, points: Array.from(f.points.slice(0, 3000)) };
+  }, parallel);
+  const two = await run(true);
+  assert.equal(two.split, 1, 'the fill ran in two workers');
+  assert.equal(two.removed, 2 * 120 * 3);
+  assert.equal(two.unfilled, 0);
+  const one = await run(false);
+  assert.equal(one.split, 0);
+  assert.equal(two.filled, one.filled);
+  assert.equal(two.rmse, one.rmse);
+  assert.deepEqual(two.points, one.points);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('cancel during a two-worker fill stops both workers; the next fill runs in two workers again', { skip: noEngine }, async (t) => {
   const opened = await pageWithTrial(t);
   if (!opened) return;
