@@ -7,6 +7,7 @@
 #include "fill/passes.h"
 #include "gapfill/fill.h"
 #include "gapfill/gaps.h"
+#include "comparator_checks.h"
 #include "synthetic.h"
 #include "gtest/gtest.h"
 
@@ -17,16 +18,6 @@ FillOptions Method(const char* name) {
   FillOptions o;
   o.method = name;
   return o;
-}
-
-// Root mean square error over the samples of `gaps`, in the trial's units (mm here).
-double Rmse(const Trial& filled, const Trial& truth, const std::vector<Gap>& gaps) {
-  double sum = 0.0;
-  std::size_t count = 0;
-  for (const Gap& g : gaps)
-    for (std::size_t f = g.first; f <= g.last; ++f, ++count)
-      for (int k = 0; k < 3; ++k) sum += std::pow(filled.at(f, g.marker)[k] - truth.at(f, g.marker)[k], 2);
-  return std::sqrt(sum / static_cast<double>(count));
 }
 
 TEST(Gomes2021Rigid, IsRegisteredBesideGomes2021AndFillsEdges) {
@@ -47,10 +38,10 @@ TEST(Gomes2021Rigid, FillsRigidClustersOfManyShapesBelowGomes2021sError) {
     const auto gaps = FindGaps(t);
     const FillResult r = Fill(t, Method("gomes2021_rigid"));
     for (const auto& g : r.report.gaps) EXPECT_EQ(g.status, GapStatus::kFilled) << g.reason;
-    const double e = Rmse(r.trial, truth, gaps);
+    const double e = testing::RmseOverGaps(r.trial, truth, gaps);
     worst = std::max(worst, e);
     ours += e / 10.0;
-    paper += Rmse(Fill(t, FillOptions{}).trial, truth, gaps) / 10.0;
+    paper += testing::RmseOverGaps(Fill(t, FillOptions{}).trial, truth, gaps) / 10.0;
   }
   EXPECT_LT(worst, 0.2);
   EXPECT_LT(ours, 0.75 * paper);
@@ -64,7 +55,7 @@ TEST(Gomes2021Rigid, FillsStartAndEndGaps) {
   const auto gaps = FindGaps(t);
   const FillResult r = Fill(t, Method("gomes2021_rigid"));
   for (const auto& g : r.report.gaps) EXPECT_EQ(g.status, GapStatus::kFilled) << g.reason;
-  EXPECT_LT(Rmse(r.trial, truth, gaps), 0.2);
+  EXPECT_LT(testing::RmseOverGaps(r.trial, truth, gaps), 0.2);
 }
 
 // Joint problems: where every auxiliary marker is itself missing at a frame there are fewer than three donors and

@@ -10,6 +10,7 @@
 #include "gapfill/fill.h"
 #include "gapfill/gaps.h"
 #include "body_trial.h"
+#include "comparator_checks.h"
 #include "synthetic.h"
 #include "gtest/gtest.h"
 
@@ -47,15 +48,6 @@ TEST(Gomes2021, FillsKnockedOutRigidClusterMarkersWithinOneMillimetre) {
   EXPECT_LT(MaxError(r.trial, truth, gaps), 1.0);
 }
 
-
-double Rmse(const Trial& filled, const Trial& truth, const std::vector<Gap>& gaps) {
-  double sum = 0.0;
-  std::size_t count = 0;
-  for (const Gap& g : gaps)
-    for (std::size_t f = g.first; f <= g.last; ++f, ++count)
-      for (int k = 0; k < 3; ++k) sum += std::pow(filled.at(f, g.marker)[k] - truth.at(f, g.marker)[k], 2);
-  return std::sqrt(sum / static_cast<double>(count));
-}
 
 void ExpectMeasuredUntouchedAndMissingFilled(const Trial& in, const Trial& out) {
   for (std::size_t s = 0; s < in.state.size(); ++s) {
@@ -222,8 +214,8 @@ TEST(Gomes2021, BeatsLinearInterpolationOnLongGapsOfAWalkingFigure) {
     const auto gaps = FindGaps(t);
     FillOptions linear;
     linear.method = "linear";
-    const double ours = Rmse(Fill(t, FillOptions{}).trial, truth, gaps);
-    const double theirs = Rmse(Fill(t, linear).trial, truth, gaps);
+    const double ours = testing::RmseOverGaps(Fill(t, FillOptions{}).trial, truth, gaps);
+    const double theirs = testing::RmseOverGaps(Fill(t, linear).trial, truth, gaps);
     std::printf("[ gomes2021 vs linear ] gaps of %zu frames, 6 markers x 2 gaps: RMSE %.2f mm vs %.2f mm\n", length,
                 ours, theirs);
     EXPECT_LT(ours, theirs);

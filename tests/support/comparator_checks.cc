@@ -11,6 +11,15 @@
 
 namespace gapfill::testing {
 
+double RmseOverGaps(const Trial& filled, const Trial& truth, const std::vector<Gap>& gaps) {
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (const Gap& g : gaps)
+    for (std::size_t f = g.first; f <= g.last; ++f, ++count)
+      for (int k = 0; k < 3; ++k) sum += std::pow(filled.at(f, g.marker)[k] - truth.at(f, g.marker)[k], 2);
+  return std::sqrt(sum / static_cast<double>(count));
+}
+
 double MaxErrorMm(const Trial& truth, const Trial& filled, std::size_t marker, std::size_t first, std::size_t last) {
   const double mm = MillimetresPerUnit(truth.units);
   double worst = 0.0;

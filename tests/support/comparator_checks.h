@@ -5,10 +5,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "gapfill/error.h"
 #include "gapfill/fill.h"
 #include "gapfill/formats.h"
+#include "gapfill/gaps.h"
 #include "gapfill/trial.h"
 #include "test_data.h"
 
@@ -17,6 +19,9 @@ namespace gapfill::testing {
 // Largest distance, in mm, between `filled` and `truth` for `marker` over frames [first, last]; infinity when one
 // of those samples is not kFilled in `filled`.
 double MaxErrorMm(const Trial& truth, const Trial& filled, std::size_t marker, std::size_t first, std::size_t last);
+
+// Root mean square error over every sample of `gaps` (filled or not), in the trial's units.
+double RmseOverGaps(const Trial& filled, const Trial& truth, const std::vector<Gap>& gaps);
 
 // `markers` markers whose coordinates are fixed linear mixtures of `components` smooth latent signals (sines of
 // different frequencies) plus a fixed offset per marker, in mm, every sample measured: the centred data has rank
