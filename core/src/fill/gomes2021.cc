@@ -84,37 +84,6 @@ bool FuseLookups(Trial& trial, const Plan& plan, const std::vector<Gap>& gaps, c
   return true;
 }
 
-namespace {
-
-// A finished pass reduced to what the fusion reads: its estimates inside the gaps, by ascending sample index. A
-// whole pass holds frames × markers × 3 doubles; keeping the forward one whole while the backward one runs would
-// double the method's memory (a 216,000 × 100 trial: 0.5 GB each), which the WASM module cannot spare.
-struct CompactPass {
-  std::vector<std::size_t> samples;
-  std::vector<double> xyz;
-};
-
-CompactPass Compact(const PassResult& pass, const std::vector<Gap>& gaps, std::size_t markers) {
-  CompactPass out;
-  for (const Gap& g : gaps)
-    for (std::size_t f = g.first; f <= g.last; ++f)
-      if (pass.estimated[f * markers + g.marker]) out.samples.push_back(f * markers + g.marker);
-  std::sort(out.samples.begin(), out.samples.end());
-  out.xyz.reserve(3 * out.samples.size());
-  for (std::size_t s : out.samples) out.xyz.insert(out.xyz.end(), &pass.xyz[3 * s], &pass.xyz[3 * s] + 3);
-  return out;
-}
-
-PassLookup LookupOf(const CompactPass& pass) {
-  return [&pass](std::size_t s) -> const double* {
-    const auto it = std::lower_bound(pass.samples.begin(), pass.samples.end(), s);
-    if (it == pass.samples.end() || *it != s) return nullptr;
-    return &pass.xyz[3 * static_cast<std::size_t>(it - pass.samples.begin())];
-  };
-}
-
-}  // namespace
-
 void FillByPasses(Trial& trial, MethodContext& ctx) {
   if (!ctx.progress.Update(0.0, "auxiliary markers")) return;
   const Plan plan = MakePlan(trial, ctx.options, ctx.calibration, ctx.gaps);
@@ -124,22 +93,23 @@ void FillByPasses(Trial& trial, MethodContext& ctx) {
   const double split = plan.need_forward && plan.need_backward ? 0.5 : plan.need_forward ? 0.95 : 0.05;
   const std::size_t n = trial.markers();
   PassResult pass;  // one at a time: each is reduced to its gap samples as soon as it ends
-  CompactPass fwd, bwd;
+  std::vector<std::size_t> fwd_samples, bwd_samples;
+  std::vector<double> fwd_xyz, bwd_xyz;
   if (plan.need_forward) {
     if (!RunPass(trial, plan.aux, Direction::kForward, plan.forward_stop, plan.pass, gain, ctx.progress,
                  "forward pass", 0.05, split, pass))
       return;
-    fwd = Compact(pass, ctx.gaps, n);
+    CompactPass(pass, ctx.gaps, n, [&](const Gap& g) { return plan.ForwardReaches(g); }, fwd_samples, fwd_xyz);
     pass = PassResult{};
   }
   if (plan.need_backward) {
     if (!RunPass(trial, plan.aux, Direction::kBackward, plan.backward_stop, plan.pass, gain, ctx.progress,
                  "backward pass", split, 0.95, pass))
       return;
-    bwd = Compact(pass, ctx.gaps, n);
+    CompactPass(pass, ctx.gaps, n, [&](const Gap& g) { return plan.BackwardServes(g); }, bwd_samples, bwd_xyz);
     pass = PassResult{};
   }
-  const PassLookup f = LookupOf(fwd), b = LookupOf(bwd);
+  const PassLookup f = LookupOf(fwd_samples, fwd_xyz), b = LookupOf(bwd_samples, bwd_xyz);
   FuseLookups(trial, plan, ctx.gaps, plan.need_forward ? &f : nullptr, plan.need_backward ? &b : nullptr,
               ctx.options.fusion_steepness, ctx.progress);
 }

@@ -4,6 +4,7 @@
 // API (one frame of one pass, looked into) and split fills (the two passes in two workers) run the parts.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <functional>
 #include <vector>
@@ -50,6 +51,35 @@ bool Fuse(Trial& trial, const Plan& plan, const std::vector<Gap>& gaps, const Pa
 using PassLookup = std::function<const double*(std::size_t sample)>;
 bool FuseLookups(Trial& trial, const Plan& plan, const std::vector<Gap>& gaps, const PassLookup* forward,
                  const PassLookup* backward, double fusion_steepness, Progress& progress);
+
+// A finished pass reduced to what the fusion reads: its estimates inside the gaps `serves` accepts, by ascending
+// sample index f · markers + m, 3 coordinates each. A whole pass holds frames × markers × 3 doubles; this holds the
+// gap samples only (FillByPasses keeps one pass whole at a time; split fills send this to the other worker).
+// Index: std::size_t in core, std::uint32_t where the pass crosses to JavaScript.
+template <typename Index, typename Serves>
+void CompactPass(const PassResult& pass, const std::vector<Gap>& gaps, std::size_t markers, Serves serves,
+                 std::vector<Index>& samples, std::vector<double>& xyz) {
+  samples.clear();
+  xyz.clear();
+  for (const Gap& g : gaps) {
+    if (!serves(g)) continue;
+    for (std::size_t f = g.first; f <= g.last; ++f)
+      if (pass.estimated[f * markers + g.marker]) samples.push_back(static_cast<Index>(f * markers + g.marker));
+  }
+  std::sort(samples.begin(), samples.end());
+  xyz.reserve(3 * samples.size());
+  for (Index s : samples) xyz.insert(xyz.end(), &pass.xyz[3 * s], &pass.xyz[3 * s] + 3);
+}
+
+// The lookup of a compacted pass for FuseLookups (the vectors must outlive it).
+template <typename Index>
+PassLookup LookupOf(const std::vector<Index>& samples, const std::vector<double>& xyz) {
+  return [&samples, &xyz](std::size_t s) -> const double* {
+    const auto it = std::lower_bound(samples.begin(), samples.end(), s);
+    if (it == samples.end() || static_cast<std::size_t>(*it) != s) return nullptr;
+    return &xyz[3 * static_cast<std::size_t>(it - samples.begin())];
+  };
+}
 
 // The whole method, plan → passes → fusion, written into `trial` for ctx.gaps: the fill of `gomes2021`, and of
 // `gomes2021_rigid` (MakePlan turns its fourth principle on by the method's name).

@@ -126,13 +126,6 @@ void CheckPass(const PassEstimates* pass, PassDirection slot, const gomes::Plan&
   }
 }
 
-gomes::PassLookup LookupOf(const PassEstimates& pass) {
-  return [&pass](std::size_t s) -> const double* {
-    const auto it = std::lower_bound(pass.samples.begin(), pass.samples.end(), s);
-    if (it == pass.samples.end() || *it != s) return nullptr;
-    return &pass.xyz[3 * static_cast<std::size_t>(it - pass.samples.begin())];
-  };
-}
 
 }  // namespace
 
@@ -179,18 +172,8 @@ PassEstimates RunFillPass(const Trial& trial, const FillOptions& options, PassDi
   out.problems = result.counters.problems;
   out.iterations = result.counters.iterations;
   // Only the samples Fuse will take from this pass: those it estimated inside the gaps it serves, ascending.
-  const std::size_t n = trial.markers();
-  for (const Gap& g : gaps) {
-    if (!Serves(plan, direction, g)) continue;
-    for (std::size_t f = g.first; f <= g.last; ++f) {
-      const std::size_t s = f * n + g.marker;
-      if (!result.estimated[s]) continue;
-      out.samples.push_back(static_cast<std::uint32_t>(s));
-    }
-  }
-  std::sort(out.samples.begin(), out.samples.end());
-  out.xyz.reserve(3 * out.samples.size());
-  for (std::uint32_t s : out.samples) out.xyz.insert(out.xyz.end(), &result.xyz[3 * s], &result.xyz[3 * s] + 3);
+  gomes::CompactPass(result, gaps, trial.markers(), [&](const Gap& g) { return Serves(plan, direction, g); },
+                     out.samples, out.xyz);
   progress.Update(1.0, "done");
   return finish(false);
 }
@@ -204,8 +187,8 @@ FillResult FuseFillPasses(const Trial& trial, const FillOptions& options, const 
   const std::uint64_t fingerprint = Fingerprint(trial, options, calibration);
   CheckPass(forward, PassDirection::kForward, plan, trial, fingerprint);
   CheckPass(backward, PassDirection::kBackward, plan, trial, fingerprint);
-  const gomes::PassLookup f = forward ? LookupOf(*forward) : gomes::PassLookup();
-  const gomes::PassLookup b = backward ? LookupOf(*backward) : gomes::PassLookup();
+  const gomes::PassLookup f = forward ? gomes::LookupOf(forward->samples, forward->xyz) : gomes::PassLookup();
+  const gomes::PassLookup b = backward ? gomes::LookupOf(backward->samples, backward->xyz) : gomes::PassLookup();
   return GuardedFill(trial, options, progress, calibration, [&](Trial& out, MethodContext& context) {
     gomes::FuseLookups(out, plan, context.gaps, plan.need_forward && forward ? &f : nullptr,
                        plan.need_backward && backward ? &b : nullptr, options.fusion_steepness, context.progress);
