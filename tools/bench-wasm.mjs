@@ -5,8 +5,8 @@
 // docs/results.md, made by the native `gapfill knockout --seed 3` so native and WASM fill the same file):
 //   native    `gapfill fill` of that file, N runs (the fill's own time from --report, and the process's wall time)
 //   WASM      the browser module (build/wasm/dist) in Node: first fill of a fresh instance, then N warm fills
-//   threads   the worker protocol on worker_threads: one worker filling, and two workers (forward and backward pass
-//             at once, then the fusion), first and warm
+//   threads   the worker protocol on worker_threads: one worker filling, and two workers (wasm/split_fill.js: the
+//             passes and their parts shared out between them, then the fusion), first and warm
 //   size      gapfill_core.wasm raw and gzip -9; load time (import + instantiate) in fresh Node processes, and in
 //             headless Chromium (module worker, from new Worker to 'ready') when playwright-core and chromium exist
 // Every figure is printed with the load average (os.loadavg) measured beside it. Needs build/native (the CLI) and
@@ -90,11 +90,11 @@ const cpu = (f) => { const c = process.cpuUsage(); const r = f(); const d = proc
 const cpuParts = { whole: [], forward: [], backward: [], fuse: [] };
 for (let i = 0; i < runs; i++) {
   cpuParts.whole.push(cpu(() => core.fill(options0(), false, null, false)).ms);
-  const f = cpu(() => core.fillPass(options0(), 'forward', null));
-  const bw = cpu(() => core.fillPass(options0(), 'backward', null));
+  const f = cpu(() => core.fillPass(options0(), 'forward', null, null));
+  const bw = cpu(() => core.fillPass(options0(), 'backward', null, null));
   cpuParts.forward.push(f.ms);
   cpuParts.backward.push(bw.ms);
-  cpuParts.fuse.push(cpu(() => core.fuse(options0(), f.r, bw.r, null, false)).ms);
+  cpuParts.fuse.push(cpu(() => core.fuse(options0(), [f.r, bw.r], null, false)).ms);
 }
 for (const k of Object.keys(cpuParts)) series(`WASM (Node) CPU time: ${k === 'whole' ? 'whole fill' : k === 'fuse' ? 'fuse' : `${k} pass alone`}`, cpuParts[k]);
 const cpuIdeal = median(cpuParts.whole) / (Math.max(median(cpuParts.forward), median(cpuParts.backward)) + median(cpuParts.fuse));
@@ -108,15 +108,25 @@ for (const w of [a, b]) {
 }
 const timed = async (f) => { const t = performance.now(); const r = await f(); if (r.type !== 'filled') throw new Error(r.message); return { ms: performance.now() - t, r }; };
 const oneThread = () => timed(() => b.request({ type: 'fill', options, float64: true }));
-const twoThreads = () => timed(() => splitFill(a, b, options, { float64: true }));
+const twoThreads = () => timed(() => splitFill([a, b], options, { float64: true }));
 const firstTwo = await twoThreads();  // both instances' first fill work (each ran one pass)
 const firstOne = await oneThread();
 line('threads: two workers, first fill', ms(firstTwo.ms));
 line('threads: one worker, second fill of its instance', ms(firstOne.ms));
-const one = [], two = [];
-for (let i = 0; i < runs; i++) { one.push((await oneThread()).ms); two.push((await twoThreads()).ms); }
+const one = [], two = [], busiest = [];
+let schedule = null;
+for (let i = 0; i < runs; i++) {
+  one.push((await oneThread()).ms);
+  const t2 = await twoThreads();
+  two.push(t2.ms);
+  schedule = t2.r.split;
+  busiest.push(1000 * Math.max(...schedule.engines.map((e) => e.seconds)));
+}
 series('threads: one worker, warm fill (request → reply)', one);
 series('threads: two workers, warm fill (request → reply)', two);
+console.log(`split: ${schedule.jobs} jobs (the two passes × their parts); last run: ` +
+            schedule.engines.map((e, k) => `worker ${k + 1} ${e.jobs} jobs, ${(1000 * e.seconds).toFixed(1)} ms, ${e.iterations} iterations`).join('; '));
+series('split: the busier worker\'s jobs (their own clocks)', busiest);
 // The parts of a two-worker fill, run one after the other in one worker (their own clocks, so a loaded machine
 // stretches them less than the end-to-end times): the best two free cores could do is the slower pass plus the
 // fusion, against one worker's whole fill.
@@ -173,7 +183,8 @@ console.log(`WASM warm / native:            ${ratio.toFixed(2)} ×  (target ≤ 
 console.log(`WASM first / native:           ${(first.fill / native).toFixed(2)} ×`);
 console.log(`one worker / two workers:      ${speedup.toFixed(2)} ×  (target ≥ 1.6)  ${speedup >= 1.6 ? 'met' : 'MISSED'}`);
 console.log(`two workers / native:          ${(median(two) / native).toFixed(2)} ×`);
-console.log(`one worker / (slower pass + fuse): ${ideal.toFixed(2)} × wall, ${cpuIdeal.toFixed(2)} × CPU time  (what two idle cores could give at best)`);
+console.log(`one worker / (slower pass + fuse): ${ideal.toFixed(2)} × wall, ${cpuIdeal.toFixed(2)} × CPU time  (the best two whole passes could give)`);
+console.log(`one worker / (busier worker's jobs + fuse): ${(median(one) / (median(busiest) + median(parts.fuse))).toFixed(2)} ×  (the best this split could give)`);
 console.log(`load average at the end: ${load()}`);
 
 // Chromium: a module worker (worker.js + gapfill_core.mjs/.wasm streamed over HTTP) from new Worker to 'ready'.

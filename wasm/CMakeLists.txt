@@ -3,6 +3,7 @@
 # ${CMAKE_BINARY_DIR}/dist holds what a page serves:
 #   gapfill_core.mjs + gapfill_core.wasm  ES module (MODULARIZE, EXPORT_ES6) for the page's module worker
 #   worker.js, protocol.js                the worker (its entry when started as a module worker) and the messages
+#   split_fill.js                         a fill in several workers at once (the page's side)
 #   gapfill_worker_single.js              one classic, self-contained worker script for the offline page (wasm
 #                                         inlined, SINGLE_FILE): new Worker(URL.createObjectURL(new Blob([text])))
 # and the core's GoogleTest suite compiled to WASM, run under Node by ctest, plus the Node tests of tests/wasm.
@@ -38,14 +39,17 @@ set_target_properties(gapfill_core_module PROPERTIES OUTPUT_NAME gapfill_core)
 gapfill_wasm_module(gapfill_core_single ".js" -sSINGLE_FILE=1)
 
 # The worker's JS next to the module it imports, and the offline worker assembled from the same files.
+# split_fill.js is for the page's side (it drives several workers); it is copied beside them for other pages.
 set(worker_sources ${CMAKE_CURRENT_SOURCE_DIR}/protocol.js ${CMAKE_CURRENT_SOURCE_DIR}/worker.js)
 add_custom_command(
-  OUTPUT ${GAPFILL_WASM_DIST}/protocol.js ${GAPFILL_WASM_DIST}/worker.js ${GAPFILL_WASM_DIST}/gapfill_worker_single.js
-  COMMAND ${CMAKE_COMMAND} -E copy ${worker_sources} ${GAPFILL_WASM_DIST}
+  OUTPUT ${GAPFILL_WASM_DIST}/protocol.js ${GAPFILL_WASM_DIST}/worker.js ${GAPFILL_WASM_DIST}/split_fill.js
+         ${GAPFILL_WASM_DIST}/gapfill_worker_single.js
+  COMMAND ${CMAKE_COMMAND} -E copy ${worker_sources} ${CMAKE_CURRENT_SOURCE_DIR}/split_fill.js ${GAPFILL_WASM_DIST}
   COMMAND ${CMAKE_COMMAND} -DCORE=$<TARGET_FILE:gapfill_core_single> -DPROTOCOL=${CMAKE_CURRENT_SOURCE_DIR}/protocol.js
           -DWORKER=${CMAKE_CURRENT_SOURCE_DIR}/worker.js -DOUT=${GAPFILL_WASM_DIST}/gapfill_worker_single.js
           -P ${CMAKE_CURRENT_SOURCE_DIR}/single_worker.cmake
-  DEPENDS ${worker_sources} gapfill_core_single ${CMAKE_CURRENT_SOURCE_DIR}/single_worker.cmake
+  DEPENDS ${worker_sources} ${CMAKE_CURRENT_SOURCE_DIR}/split_fill.js gapfill_core_single
+          ${CMAKE_CURRENT_SOURCE_DIR}/single_worker.cmake
   COMMENT "wasm: worker scripts in ${GAPFILL_WASM_DIST}")
 add_custom_target(gapfill_worker_scripts ALL DEPENDS ${GAPFILL_WASM_DIST}/gapfill_worker_single.js)
 

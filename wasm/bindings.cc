@@ -47,6 +47,10 @@ struct Session {
   SharedTrial loaded, base, current;
   std::string name;
   std::optional<gapfill::KnockoutMask> mask;  // set by knockout(), cleared by load() and undo()
+  // The split fill last prepared (A_i, parts) and the trial it was prepared on (held, so that it stays valid):
+  // a worker that runs several parts of one fill plans it once. Dropped when the trial it holds is replaced.
+  SharedTrial split_trial;
+  std::unique_ptr<gapfill::SplitFill> split;
 };
 Session& TheSession() {
   static Session session;
@@ -287,6 +291,8 @@ val Load(const val& bytes, const std::string& name, bool float64) {
     Session& s = TheSession();
     s.loaded = std::make_shared<const Trial>(std::move(t));
     s.base = s.loaded;
+    s.split.reset();
+    s.split_trial.reset();
     s.current = s.loaded;
     s.name = name;
     s.mask.reset();
@@ -325,6 +331,8 @@ val Undo(bool float64) {
     Session& s = TheSession();
     if (!s.loaded) NothingLoaded();
     s.base = s.loaded;
+    s.split.reset();
+    s.split_trial.reset();
     s.current = s.loaded;
     s.mask.reset();
     return LoadedValue(s, float64);
@@ -415,6 +423,8 @@ val KnockoutTrial(const val& spec, bool float64) {
                                                      SizeField(spec, "seed", 1));
     gapfill::KnockoutMask mask = gapfill::Knockout(t, k);
     s.base = std::make_shared<const Trial>(std::move(t));
+    s.split.reset();
+    s.split_trial.reset();
     s.current = s.base;
     val r = TrialValue(*s.current, float64);
     r.set("mask", CopyToJs("Uint8Array", mask.removed.data(), mask.removed.size()));
@@ -704,11 +714,12 @@ val ExplainSample(const val& marker, const val& frame, const val& options, const
   });
 }
 
-// ---- split fills: gomes2021's two passes in two workers (split_fill.h) ----------------------------------------
+// ---- split fills: gomes2021's passes, and their parts, in two workers (split_fill.h) -------------------------
 // Passes and fusion run on `base` (the trial as loaded, or as knocked out), as fill() does by default. A pass
 // crosses as {direction, frames, markers, fingerprint (16 hex digits: a JS number cannot hold 64 bits),
-// samples: Uint32Array (f · markers + m, ascending), xyz: Float64Array (3 per sample), cancelled, seconds,
-// problems, iterations (the frame problems it solved and their solver iterations)}.
+// covers: Uint32Array (the markers whose estimates these are), samples: Uint32Array (f · markers + m, ascending),
+// xyz: Float64Array (3 per sample), cancelled, seconds, problems, iterations (the frame problems it solved and
+// their solver iterations)}.
 
 gapfill::PassDirection DirectionFrom(const std::string& name, const std::string& where) {
   if (name == "forward") return gapfill::PassDirection::kForward;
@@ -717,28 +728,75 @@ gapfill::PassDirection DirectionFrom(const std::string& name, const std::string&
                        where + "direction = " + name + ": must be 'forward' or 'backward'");
 }
 
-// → {forward, backward}: which passes fill(options) would run on `base`.
+// The split fill of `base` with these options: the one prepared last when it was prepared for them, else a new
+// one (which replaces it).
+const gapfill::SplitFill& PreparedSplit(Session& s, const gapfill::FillOptions& o) {
+  if (!s.base) NothingLoaded();
+  if (!s.split || s.split_trial != s.base || !s.split->PreparedFor(*s.base, o, nullptr)) {
+    s.split.reset();
+    s.split_trial.reset();
+    auto split = std::make_unique<gapfill::SplitFill>(*s.base, o);
+    s.split_trial = s.base;
+    s.split = std::move(split);
+  }
+  return *s.split;
+}
+
+// → {forward, backward, parts: [{markers: [marker index, …], samples}]}: which passes fill(options) would run
+// on `base`, and the parts each pass can be run in (samples: their gap samples, a measure of their work). Plans
+// the split fill (A_i), which this worker then reuses for fillPass with the same options.
 val PassesNeeded(const val& options) {
   return Guard([&] {
     const gapfill::FillOptions o = OptionsFrom(options);
-    const Session& s = TheSession();
-    if (!s.base) NothingLoaded();
-    const gapfill::SplitPasses p = gapfill::NeededPasses(*s.base, o);
+    const gapfill::SplitFill& split = PreparedSplit(TheSession(), o);
     val r = val::object();
-    r.set("forward", p.forward);
-    r.set("backward", p.backward);
+    r.set("forward", split.passes().forward);
+    r.set("backward", split.passes().backward);
+    val parts = val::array();
+    for (std::size_t k = 0; k < split.parts().size(); ++k) {
+      const gapfill::SplitPart& p = split.parts()[k];
+      val part = val::object();
+      val markers = val::array();
+      for (std::size_t i = 0; i < p.markers.size(); ++i) markers.set(i, p.markers[i]);
+      part.set("markers", markers);
+      part.set("samples", p.gap_samples);
+      parts.set(k, part);
+    }
+    r.set("parts", parts);
     return r;
   });
 }
 
-// Runs one pass on `base`. → the pass as above, or {error}. The held trials are unchanged.
-val FillPass(const val& options, const std::string& direction, const val& progress) {
+// The part indices of a fillPass request: null or undefined for all of them, else an array of indices.
+std::vector<std::size_t> PartsFrom(const val& parts, std::size_t count) {
+  std::vector<std::size_t> out;
+  if (parts.isNull() || parts.isUndefined()) {
+    for (std::size_t k = 0; k < count; ++k) out.push_back(k);
+    return out;
+  }
+  if (!val::global("Array").call<bool>("isArray", parts))
+    throw gapfill::Error(gapfill::ErrorKind::kInvalidOptions, "parts must be an array of part indices or null");
+  const std::size_t n = parts["length"].as<std::size_t>();
+  for (std::size_t i = 0; i < n; ++i) {
+    const val v = parts[i];
+    const double d = v.typeOf().as<std::string>() == "number" ? v.as<double>() : -1.0;
+    if (!(d >= 0.0) || d != std::floor(d) || d > 1e9)
+      throw gapfill::Error(gapfill::ErrorKind::kInvalidOptions,
+                           "parts[" + std::to_string(i) + "] = " + val::global("String")(v).as<std::string>() +
+                               ": must be a part index (0, 1, …)");
+    out.push_back(static_cast<std::size_t>(d));
+  }
+  return out;
+}
+
+// Runs one pass on `base` over the parts listed (null: every part, the whole pass). → the pass as above, or
+// {error}. The held trials are unchanged.
+val FillPass(const val& options, const std::string& direction, const val& parts, const val& progress) {
   return Guard([&] {
     const gapfill::FillOptions o = OptionsFrom(options);
     const gapfill::PassDirection d = DirectionFrom(direction, "");
-    const Session& s = TheSession();
-    if (!s.base) NothingLoaded();
-    const gapfill::PassEstimates p = gapfill::RunFillPass(*s.base, o, d, ProgressFrom(progress));
+    const gapfill::SplitFill& split = PreparedSplit(TheSession(), o);
+    const gapfill::PassEstimates p = split.Run(d, PartsFrom(parts, split.parts().size()), ProgressFrom(progress));
     char hex[17];
     std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(p.fingerprint));
     val r = val::object();
@@ -746,6 +804,7 @@ val FillPass(const val& options, const std::string& direction, const val& progre
     r.set("frames", p.frames);
     r.set("markers", p.markers);
     r.set("fingerprint", std::string(hex));
+    r.set("covers", CopyToJs("Uint32Array", p.covers.data(), p.covers.size()));
     r.set("samples", CopyToJs("Uint32Array", p.samples.data(), p.samples.size()));
     r.set("xyz", CopyToJs("Float64Array", p.xyz.data(), p.xyz.size()));
     r.set("cancelled", p.cancelled);
@@ -756,7 +815,8 @@ val FillPass(const val& options, const std::string& direction, const val& progre
   });
 }
 
-// A pass from JS (as FillPass returns it) back into core's form; `which` names it in messages ("forward").
+// A pass from JS (as FillPass returns it) back into core's form; `which` names it in messages ("forward",
+// "passes[2]").
 gapfill::PassEstimates PassFrom(const val& js, const std::string& which) {
   const std::string where = "fuse: " + which + ".";
   auto fail = [&](const std::string& what) {
@@ -771,26 +831,43 @@ gapfill::PassEstimates PassFrom(const val& js, const std::string& which) {
   if (hex.size() != 16 || hex.find_first_not_of("0123456789abcdef") != std::string::npos)
     fail("fingerprint = " + hex + ": must be 16 hexadecimal digits");
   p.fingerprint = std::strtoull(hex.c_str(), nullptr, 16);
-  if (!js["samples"].instanceof(val::global("Uint32Array"))) fail("samples must be a Uint32Array");
+  for (const char* key : {"covers", "samples"})
+    if (!js[key].instanceof(val::global("Uint32Array"))) fail(std::string(key) + " must be a Uint32Array");
   if (!js["xyz"].instanceof(val::global("Float64Array"))) fail("xyz must be a Float64Array");
+  p.covers = emscripten::convertJSArrayToNumberVector<std::uint32_t>(js["covers"]);
   p.samples = emscripten::convertJSArrayToNumberVector<std::uint32_t>(js["samples"]);
   p.xyz = emscripten::convertJSArrayToNumberVector<double>(js["xyz"]);
   p.cancelled = js["cancelled"].isTrue();
   return p;
 }
 
-// Fuses two passes (either may be null when not needed) into the fill of `base`. → what fill() returns, and the
-// worker then holds the result, as after fill().
-val FusePasses(const val& options, const val& forward, const val& backward, const val& progress, bool float64) {
+// Fuses passes into the fill of `base`. `passes`: an array of passes (the replies of fillPass, any number per
+// direction, nulls skipped), or {forward, backward} (one whole pass each, either null when not needed). → what
+// fill() returns, and the worker then holds the result, as after fill().
+val FusePasses(const val& options, const val& passes, const val& progress, bool float64) {
   return Guard([&] {
     const gapfill::FillOptions o = OptionsFrom(options);
     Session& s = TheSession();
     if (!s.base) NothingLoaded();
-    std::optional<gapfill::PassEstimates> f, b;
-    if (!forward.isNull() && !forward.isUndefined()) f = PassFrom(forward, "forward");
-    if (!backward.isNull() && !backward.isUndefined()) b = PassFrom(backward, "backward");
-    gapfill::FillResult result =
-        gapfill::FuseFillPasses(*s.base, o, f ? &*f : nullptr, b ? &*b : nullptr, ProgressFrom(progress));
+    const auto given = [](const val& v) { return !v.isNull() && !v.isUndefined(); };
+    std::vector<gapfill::PassEstimates> list;
+    gapfill::FillResult result;
+    if (val::global("Array").call<bool>("isArray", passes)) {
+      const std::size_t n = passes["length"].as<std::size_t>();
+      for (std::size_t i = 0; i < n; ++i)
+        if (given(passes[i])) list.push_back(PassFrom(passes[i], "passes[" + std::to_string(i) + "]"));
+      std::vector<const gapfill::PassEstimates*> pointers;
+      for (const auto& p : list) pointers.push_back(&p);
+      result = gapfill::FuseFillPasses(*s.base, o, pointers, ProgressFrom(progress));
+    } else {
+      if (passes.typeOf().as<std::string>() != "object")
+        throw gapfill::Error(gapfill::ErrorKind::kInvalidOptions,
+                             "fuse: passes must be an array of passes or {forward, backward}");
+      std::optional<gapfill::PassEstimates> f, b;
+      if (given(passes["forward"])) f = PassFrom(passes["forward"], "forward");
+      if (given(passes["backward"])) b = PassFrom(passes["backward"], "backward");
+      result = gapfill::FuseFillPasses(*s.base, o, f ? &*f : nullptr, b ? &*b : nullptr, ProgressFrom(progress));
+    }
     if (!result.report.cancelled) s.current = std::make_shared<const Trial>(std::move(result.trial));
     val r = TrialValue(*s.current, float64);
     r.set("report", ReportValue(result.report, *s.current));

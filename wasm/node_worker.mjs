@@ -4,7 +4,7 @@
 //
 //   const engine = await startNodeWorker('/path/to/build/wasm/dist');   // a thread with its own module instance
 //   const loaded = await engine.request({ type: 'load', name, bytes });
-//   const filled = await splitFill(engineA, engineB, { method: 'gomes2021' });  // the two passes in two threads
+//   const filled = await splitFill([engineA, engineB], { method: 'gomes2021' });  // passes and parts in two threads
 //   await engine.terminate();
 //
 // In the thread, this file is the entry (workerData.gapfillDist says where gapfill_core.mjs and .wasm are).
@@ -13,7 +13,7 @@ import path from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import { Worker, isMainThread, parentPort, workerData } from 'node:worker_threads';
 
-import { Reply, Request, transferablesOf } from './protocol.js';
+import { Reply, Request } from './protocol.js';
 import { serve } from './worker.js';
 
 if (!isMainThread && workerData && workerData.gapfillDist) {
@@ -56,20 +56,5 @@ export async function startNodeWorker(dist) {
   return { ready, request, terminate: () => thread.terminate() };
 }
 
-/**
- * The fill of gomes2021 by two engines that hold the same trial: `first` runs the forward pass while `second` runs
- * the backward one, then `first` fuses them (and holds the result). Passes a fill does not need are not run.
- * Resolves with `first`'s 'filled' reply (or the first error reply).
- */
-export async function splitFill(first, second, options, { float64 = false } = {}) {
-  const plan = await first.request({ type: Request.PASSES_NEEDED, options });
-  if (plan.type !== Reply.PASS_PLAN) return plan;
-  const [forward, backward] = await Promise.all([
-    plan.forward ? first.request({ type: Request.FILL_PASS, options, direction: 'forward' }) : null,
-    plan.backward ? second.request({ type: Request.FILL_PASS, options, direction: 'backward' }) : null,
-  ]);
-  for (const pass of [forward, backward]) if (pass && pass.type !== Reply.PASSED) return pass;
-  const message = { type: Request.FUSE, options, forward, backward, float64 };
-  const transfer = [forward, backward].filter(Boolean).flatMap(transferablesOf);
-  return first.request(message, { transfer });
-}
+// The fill of gomes2021 in several threads at once (split_fill.js): splitFill([engineA, engineB], options).
+export { splitFill } from './split_fill.js';

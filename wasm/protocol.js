@@ -51,20 +51,24 @@ export const Request = Object.freeze({
   EXPLAIN: 'explain',
   /**
    * (added, split fills) {type:'passesNeeded', id, options} → Reply.PASS_PLAN: which gomes2021 passes a fill of the
-   * trial as loaded (or knocked out) with these options runs. Two workers help only when both are needed.
+   * trial as loaded (or knocked out) with these options runs, and the parts each pass can be run in. Plans the
+   * split fill (the auxiliary markers), which the worker keeps for its fillPass requests with the same options.
    */
   PASSES_NEEDED: 'passesNeeded',
   /**
-   * (added, split fills) {type:'fillPass', id, options, direction:'forward'|'backward'} → zero or more
-   * Reply.PROGRESS, then Reply.PASSED. Runs one pass of gomes2021 on the trial as loaded; the held trial is
-   * unchanged. Two workers that hold the same trial run one direction each, at the same time.
+   * (added, split fills) {type:'fillPass', id, options, direction:'forward'|'backward'[, parts: [part index, …]]}
+   * → zero or more Reply.PROGRESS, then Reply.PASSED. Runs one pass of gomes2021 on the trial as loaded over the
+   * parts listed (of the passPlan; absent or null: all of them, the whole pass); the held trial is unchanged.
+   * Workers that hold the same trial run different passes, or different parts of a pass, at the same time.
    */
   FILL_PASS: 'fillPass',
   /**
-   * (added, split fills) {type:'fuse', id, options, forward: <a 'passed' reply>|null, backward: ...|null[, float64]}
-   * → zero or more Reply.PROGRESS, then Reply.FILLED, exactly what `fill` with these options answers (bit for bit).
-   * A pass not needed may be null. The worker then holds the result, as after `fill`. Passes of another trial, other
-   * options, the wrong direction or a cancelled pass are refused with an 'invalid options' error naming the pass.
+   * (added, split fills) {type:'fuse', id, options, passes: [<a 'passed' reply>, …][, float64]}, or with
+   * forward: <a whole pass>|null, backward: ...|null in place of passes → zero or more Reply.PROGRESS, then
+   * Reply.FILLED, exactly what `fill` with these options answers (bit for bit). Each marker a needed pass serves
+   * must be covered by exactly one pass of that direction; a pass not needed may be left out. The worker then holds
+   * the result, as after `fill`. Passes of another trial, other options, the wrong direction, a cancelled pass, a
+   * marker missing or covered twice are refused with an 'invalid options' error naming the pass.
    */
   FUSE: 'fuse',
 });
@@ -112,11 +116,14 @@ export const Reply = Object.freeze({
    *  null|'tried'|'won'), subsets:{'123', '12', '13', '23', '1', '2', '3'}, resolved}. Points are [x, y, z].
    */
   EXPLAINED: 'explained',
-  /** (added) {type:'passPlan', id, forward: bool, backward: bool} */
+  /**
+   * (added) {type:'passPlan', id, forward: bool, backward: bool, parts: [{markers: [marker index, …], samples}]}:
+   * the parts of each pass (markers whose estimates depend only on each other; samples: their gap samples).
+   */
   PASS_PLAN: 'passPlan',
   /**
    * (added) {type:'passed', id, direction, frames, markers, fingerprint (16 hex digits, of the trial and options),
-   *  samples: Uint32Array (sample indices f * markers + m, ascending: only samples inside gaps), xyz: Float64Array
+   *  covers: Uint32Array (the markers whose estimates these are: the parts run), samples: Uint32Array (sample indices f * markers + m, ascending: only samples inside gaps), xyz: Float64Array
    *  (3 per sample, the pass's own estimate in the trial's units), cancelled, seconds, problems, iterations (frame
    *  problems solved, solver iterations)}. Send it as it is to `fuse`.
    */

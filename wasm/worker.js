@@ -117,13 +117,13 @@ export function passesNeeded(core, request) {
 export function fillPass(core, request, post) {
   post({ type: Reply.PROGRESS, id: request.id, fraction: 0, stage: 'starting' });
   return reply(request, Reply.PASSED, core.fillPass(request.options ?? {}, String(request.direction),
-                                                    progressPoster(request, post)));
+                                                    request.parts ?? null, progressPoster(request, post)));
 }
 
 export function fuse(core, request, post) {
   post({ type: Reply.PROGRESS, id: request.id, fraction: 0, stage: 'starting' });
-  return reply(request, Reply.FILLED, core.fuse(request.options ?? {}, request.forward ?? null,
-                                                request.backward ?? null, progressPoster(request, post),
+  const passes = request.passes ?? { forward: request.forward ?? null, backward: request.backward ?? null };
+  return reply(request, Reply.FILLED, core.fuse(request.options ?? {}, passes, progressPoster(request, post),
                                                 Boolean(request.float64)));
 }
 

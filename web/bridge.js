@@ -10,8 +10,11 @@
 //
 // Two workers (when the machine has the cores): a second, helper worker holds the same trial, and a gomes2021 fill
 // that needs both passes runs the forward pass here and the backward pass there at the same time; this worker then
-// fuses them (protocol 'passesNeeded', 'fillPass', 'fuse'), which gives exactly what one 'fill' gives. Other fills,
-// and everything else, go to this worker alone. Cancel stops both.
+// fuses them (protocol 'passesNeeded', 'fillPass', 'fuse'), which gives exactly what one 'fill' gives; the passes'
+// parts are shared out between the two (wasm/split_fill.js). Other fills, and everything else, go to this worker
+// alone. Cancel stops both.
+
+import { splitFill, splitJobs } from './split_fill.js';  // wasm/split_fill.js, copied beside this file by tools/build-web
 
 export class CancelledError extends Error {
   constructor() { super('cancelled'); this.name = 'CancelledError'; this.kind = 'cancelled'; }
@@ -165,29 +168,12 @@ export class WorkerBridge {
     const helperReady = helper && (await this.helperLoaded) && this.loads === loads && this.helper === helper;
     const needs = await plan;
     stillWanted();
-    if (!helperReady || !needs.forward || !needs.backward) return this.request({ type: 'fill', options }, { onProgress });
-    this.splitFills++;
-    const done = { forward: 0, backward: 0 };
-    const passProgress = (which) => (fraction) => {
-      done[which] = fraction;
-      if (onProgress) onProgress(0.95 * (done.forward + done.backward) / 2, 'forward and backward passes (two workers)');
-    };
-    const passes = [
-      this.request({ type: 'fillPass', options, direction: 'forward' }, { onProgress: passProgress('forward') }),
-      helper.request({ type: 'fillPass', options, direction: 'backward' }, { onProgress: passProgress('backward') }),
-    ];
-    let forward, backward;
-    try {
-      [forward, backward] = await Promise.all(passes);
-    } catch (e) {
-      for (const p of passes) p.catch(() => {});  // the other pass's outcome no longer matters
-      throw e;
-    }
-    stillWanted();
-    const transfer = [forward.samples.buffer, forward.xyz.buffer, backward.samples.buffer, backward.xyz.buffer];
-    return this.request({ type: 'fuse', options, forward, backward }, {
-      transfer, onProgress: onProgress ? (fraction, stage) => onProgress(0.95 + 0.05 * fraction, stage) : null,
-    });
+    if (!helperReady) return this.request({ type: 'fill', options }, { onProgress });
+    // The passes and their parts, shared out between the two workers (wasm/split_fill.js); one 'fill' when there
+    // are fewer than two jobs.
+    if (splitJobs(needs).length >= 2) this.splitFills++;
+    const self = { request: (message, opts) => this.request(message, opts) };
+    return splitFill([self, helper], options, { onProgress, stillWanted, plan: needs });
   }
 
   undo() { return this.request({ type: 'undo' }); }

@@ -1,6 +1,8 @@
-// Split fills (split_fill.h): gomes2021's two passes run apart and fused give Fill()'s result bit for bit, on
-// generated and real trials, with gaps at the ends, bidirectional off, one pass only; cancellation; and inputs
-// that do not belong together are refused with a message that names the pass and what differs.
+// Split fills (split_fill.h): gomes2021's two passes run apart, and each pass run part by part, fused give Fill()'s
+// result bit for bit, on generated and real trials, with gaps at the ends, bidirectional off, one pass only;
+// cancellation; and inputs that do not belong together are refused with a message that names the pass and what
+// differs.
+#include <algorithm>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -42,7 +44,7 @@ void ExpectSameFill(const FillResult& split, const FillResult& whole) {
 }
 
 // Runs the needed passes apart, as two workers would, fuses them and compares with Fill().
-FillResult SplitFill(const Trial& t, const FillOptions& o, const Trial* calibration = nullptr) {
+FillResult FuseApart(const Trial& t, const FillOptions& o, const Trial* calibration = nullptr) {
   const SplitPasses needs = NeededPasses(t, o);
   const PassEstimates f = RunFillPass(t, o, PassDirection::kForward, {}, calibration);
   const PassEstimates b = RunFillPass(t, o, PassDirection::kBackward, {}, calibration);
@@ -51,8 +53,22 @@ FillResult SplitFill(const Trial& t, const FillOptions& o, const Trial* calibrat
   return FuseFillPasses(t, o, needs.forward ? &f : nullptr, needs.backward ? &b : nullptr, {}, calibration);
 }
 
+// Runs every part of every pass on its own (in reverse order, backward first: order must not matter) and fuses
+// them all.
+FillResult FuseByParts(const Trial& t, const FillOptions& o, const Trial* calibration = nullptr) {
+  const SplitFill split(t, o, calibration);
+  std::vector<PassEstimates> runs;
+  for (PassDirection d : {PassDirection::kBackward, PassDirection::kForward})
+    for (std::size_t k = split.parts().size(); k-- > 0;) runs.push_back(split.Run(d, {k}));
+  std::vector<const PassEstimates*> passes;
+  for (const PassEstimates& r : runs) passes.push_back(&r);
+  return FuseFillPasses(t, o, passes, {}, calibration);
+}
+
 void ExpectSplitEqualsFill(const Trial& t, const FillOptions& o = {}) {
-  ExpectSameFill(SplitFill(t, o), Fill(t, o));
+  const FillResult whole = Fill(t, o);
+  ExpectSameFill(FuseApart(t, o), whole);
+  ExpectSameFill(FuseByParts(t, o), whole);
 }
 
 Trial GappedBody(std::size_t frames = 480) {  // at least 302 frames
@@ -126,7 +142,7 @@ TEST(SplitFill, ATrialWithoutGapsNeedsNoPassAndFusesToItself) {
 TEST(SplitFill, AMarkerWithNoValidSampleIsReportedAsFillReportsIt) {
   Trial t = GappedBody();
   testing::RemoveSamples(t, 12, 0, t.frames - 1);
-  const FillResult r = SplitFill(t, FillOptions{});
+  const FillResult r = FuseApart(t, FillOptions{});
   ExpectSameFill(r, Fill(t, FillOptions{}));
   bool seen = false;
   for (const auto& g : r.report.gaps)
@@ -149,7 +165,8 @@ TEST(SplitFill, FusedPassesEqualFillWithACalibrationTrial) {
   const Trial calibration = testing::BodyTrial(240, 1, 120.0, 0.2, 11);
   const Trial t = GappedBody();
   FillOptions o;
-  ExpectSameFill(SplitFill(t, o, &calibration), Fill(t, o, {}, &calibration));
+  ExpectSameFill(FuseApart(t, o, &calibration), Fill(t, o, {}, &calibration));
+  ExpectSameFill(FuseByParts(t, o, &calibration), Fill(t, o, {}, &calibration));
   // Estimates made with the trial's own A_i do not fuse as a calibrated fill.
   const PassEstimates f = RunFillPass(t, o, PassDirection::kForward);
   const PassEstimates b = RunFillPass(t, o, PassDirection::kBackward, {}, &calibration);
@@ -307,6 +324,117 @@ TEST(SplitFill, RunsGomes2021OnlyAndValidatesOptionsAsFillDoes) {
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()), ValidateOptions(bad).front());
   }
+}
+
+// The parts: each marker with a gap in exactly one; a pass over some parts covers their markers and estimates
+// only their gap samples, exactly as the whole pass does; any grouping of parts fuses to Fill().
+TEST(SplitFill, PartsAreIndependentChunksOfAPass) {
+  Trial t = GappedBody();
+  testing::RemoveSamples(t, 35, 120, 180);
+  const SplitFill split(t, FillOptions{});
+  ASSERT_GE(split.parts().size(), 3u) << "the test needs a trial with several parts";
+  std::vector<int> seen(t.markers(), 0);
+  std::size_t gap_samples = 0;
+  for (const SplitPart& p : split.parts()) {
+    for (std::uint32_t m : p.markers) ++seen[m];
+    gap_samples += p.gap_samples;
+  }
+  std::size_t missing = 0;
+  for (const Gap& g : FindGaps(t)) {
+    missing += g.length();
+    EXPECT_EQ(seen[g.marker], 1) << "marker " << g.marker;
+  }
+  EXPECT_EQ(gap_samples, missing);
+  for (PassDirection d : {PassDirection::kForward, PassDirection::kBackward}) {
+    const PassEstimates whole = split.RunAll(d);
+    for (std::size_t k = 0; k < split.parts().size(); ++k) {
+      const PassEstimates part = split.Run(d, {k});
+      EXPECT_EQ(part.covers, split.parts()[k].markers);
+      EXPECT_EQ(part.samples.size(), split.parts()[k].gap_samples);  // every gap here is reachable both ways
+      for (std::size_t i = 0; i < part.samples.size(); ++i) {
+        const auto at = std::lower_bound(whole.samples.begin(), whole.samples.end(), part.samples[i]);
+        ASSERT_TRUE(at != whole.samples.end() && *at == part.samples[i]);
+        const std::size_t w = static_cast<std::size_t>(at - whole.samples.begin());
+        EXPECT_EQ(std::memcmp(&part.xyz[3 * i], &whole.xyz[3 * w], 3 * sizeof(double)), 0)
+            << PassDirectionName(d) << " pass, part " << k << ", sample " << part.samples[i];
+      }
+    }
+  }
+  // Odd parts forward in one run and even ones in another; the backward pass whole.
+  std::vector<std::size_t> odd, even;
+  for (std::size_t k = 0; k < split.parts().size(); ++k) (k % 2 ? odd : even).push_back(k);
+  const PassEstimates f1 = split.Run(PassDirection::kForward, odd), f2 = split.Run(PassDirection::kForward, even);
+  const PassEstimates b = split.RunAll(PassDirection::kBackward);
+  ExpectSameFill(FuseFillPasses(t, FillOptions{}, {&f2, &b, &f1}), Fill(t, FillOptions{}));
+}
+
+std::string FuseListError(const Trial& t, const std::vector<const PassEstimates*>& passes) {
+  try {
+    FuseFillPasses(t, FillOptions{}, passes);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidOptions);
+    return e.what();
+  }
+  ADD_FAILURE() << "expected an error";
+  return "";
+}
+
+TEST(SplitFill, RefusesPartsMissingOrGivenTwice) {
+  const Trial t = GappedBody();
+  const SplitFill split(t, FillOptions{});
+  ASSERT_GE(split.parts().size(), 2u);
+  const PassEstimates b = split.RunAll(PassDirection::kBackward);
+  const PassEstimates f0 = split.Run(PassDirection::kForward, {0});
+  const PassEstimates all = split.RunAll(PassDirection::kForward);
+  const std::string first_of_1 = t.labels[split.parts()[1].markers.front()];
+  EXPECT_EQ(FuseListError(t, {&f0, &b}),
+            "forward pass: needed for marker " + first_of_1 + " (a gap has a valid sample before it) but no pass covers it");
+  EXPECT_EQ(FuseListError(t, {&f0, &all, &b}),
+            "forward pass: marker " + t.labels[split.parts()[0].markers.front()] + " is covered twice");
+  PassEstimates stray = f0;  // one more sample, of a marker it does not cover
+  std::size_t extra = all.samples.size();
+  for (std::size_t i = 0; i < all.samples.size(); ++i)
+    if (all.samples[i] > f0.samples.back() &&
+        !std::binary_search(f0.covers.begin(), f0.covers.end(), all.samples[i] % t.markers())) {
+      extra = i;
+      break;
+    }
+  ASSERT_LT(extra, all.samples.size());
+  stray.samples.push_back(all.samples[extra]);
+  stray.xyz.insert(stray.xyz.end(), &all.xyz[3 * extra], &all.xyz[3 * extra] + 3);
+  const std::uint32_t s = all.samples[extra];
+  EXPECT_EQ(FuseListError(t, {&stray, &b}), "forward pass: entry " + std::to_string(f0.samples.size()) +
+                                                " (sample " + std::to_string(s) + ") is of marker " +
+                                                t.labels[s % t.markers()] + ", which it does not cover");
+  try {
+    split.Run(PassDirection::kForward, {0, 0});
+    ADD_FAILURE() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "parts: part 0 is listed twice");
+  }
+  try {
+    split.Run(PassDirection::kForward, {split.parts().size()});
+    ADD_FAILURE() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "parts: " + std::to_string(split.parts().size()) + " is not a part (this fill has " +
+                                         std::to_string(split.parts().size()) + ", numbered from 0)");
+  }
+}
+
+TEST(SplitFill, APreparedSplitKnowsWhatItWasPreparedFor) {
+  const Trial t = GappedBody();
+  const Trial copy = t;
+  const SplitFill split(t, FillOptions{});
+  EXPECT_TRUE(split.PreparedFor(t, FillOptions{}, nullptr));
+  EXPECT_FALSE(split.PreparedFor(copy, FillOptions{}, nullptr));  // another object, even with the same samples
+  FillOptions other;
+  other.ukf_alpha = 0.5;
+  EXPECT_FALSE(split.PreparedFor(t, other, nullptr));
+  FillOptions fusion_only;  // options the passes do not read
+  fusion_only.fusion_steepness = 3.0;
+  fusion_only.max_gap_frames = 10;
+  EXPECT_TRUE(split.PreparedFor(t, fusion_only, nullptr));
+  EXPECT_FALSE(split.PreparedFor(t, FillOptions{}, &copy));
 }
 
 }  // namespace

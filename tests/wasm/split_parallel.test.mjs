@@ -1,6 +1,7 @@
 // Split fills across engines: the forward pass in one module instance (or worker thread), the backward pass in
-// another, fused: bit-identical to one fill (coordinates, states, report). Passes that do not belong together are
-// refused; a pass the trial does not need comes back empty and may be left out.
+// another, or the parts of each pass shared out between them, fused: bit-identical to one fill (coordinates,
+// states, report). Passes that do not belong together, parts missing or given twice are refused; a pass the trial
+// does not need comes back empty and may be left out.
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import { test, after } from 'node:test';
@@ -64,7 +65,7 @@ test('two module instances, one pass each, fused: the same bits as one fill (gen
     assert.ok(forward.samples instanceof Uint32Array && forward.xyz instanceof Float64Array);
     assert.equal(forward.xyz.length, 3 * forward.samples.length);
     assert.ok(forward.problems > 0 && Number.isInteger(forward.iterations), 'the pass says how much it solved');
-    assert.deepEqual(transferablesOf(forward).length, 2);
+    assert.deepEqual(transferablesOf(forward).length, 3);  // covers, samples, xyz
     assertSameFill(filled, run(coreC, { type: Request.FILL, options, float64: true }));
   }
 });
@@ -114,6 +115,55 @@ test('fuse refuses passes of another trial, the wrong direction, bad arrays, and
   assert.equal(linear.message, "split fills run gomes2021's passes; method = linear has none");
 });
 
+// Markers that all move alike: every distance is constant, so A_i is the six markers of lowest index, and markers
+// 7, 9 and 11 (each with a gap) are parts of their own.
+function threePartsCsv() {
+  return straightLinesCsv(300, 12, (f, m) => (m === 7 && f >= 40 && f < 90) || (m === 9 && f >= 60 && f < 130) ||
+                                             (m === 11 && f < 30));
+}
+
+test('the parts of each pass, run alternately in two instances and fused: the same bits as one fill', () => {
+  loadAll([coreA, coreB, coreC], 'parts.csv', threePartsCsv());
+  const options = { method: 'gomes2021' };
+  const plan = run(coreA, { type: Request.PASSES_NEEDED, options });
+  assert.equal(plan.type, Reply.PASS_PLAN, plan.message);
+  assert.deepEqual(plan.parts, [{ markers: [7], samples: 50 }, { markers: [9], samples: 70 }, { markers: [11], samples: 30 }]);
+  const passes = [];
+  let k = 0;
+  for (const direction of ['forward', 'backward']) {
+    for (let part = 0; part < plan.parts.length; part++) {
+      const pass = run(k++ % 2 ? coreB : coreA, { type: Request.FILL_PASS, options, direction, parts: [part] });
+      assert.equal(pass.type, Reply.PASSED, pass.message);
+      assert.deepEqual(Array.from(pass.covers), plan.parts[part].markers);
+      for (const s of pass.samples) assert.equal(s % 12, plan.parts[part].markers[0]);
+      passes.push(pass);
+    }
+  }
+  // Marker 11's gap is at the start: only the backward pass serves it.
+  assert.equal(passes[2].samples.length, 0);
+  assert.equal(passes[5].samples.length, 30);
+  const whole = run(coreC, { type: Request.FILL, options, float64: true });
+  assertSameFill(run(coreA, { type: Request.FUSE, options, passes: passes.slice().reverse(), float64: true }), whole);
+
+  const refused = (request) => {
+    const r = run(coreA, { type: Request.FUSE, options, ...request });
+    assert.equal(r.type, Reply.ERROR);
+    assert.equal(r.kind, ErrorKind.INVALID_OPTIONS);
+    return r.message;
+  };
+  assert.equal(refused({ passes: passes.filter((_, i) => i !== 1) }),
+               'forward pass: needed for marker M10 (a gap has a valid sample before it) but no pass covers it');
+  assert.equal(refused({ passes: [...passes, passes[4]] }), 'backward pass: marker M10 is covered twice');
+  assert.equal(refused({ passes: [passes[0], { ...passes[1], covers: Array.from(passes[1].covers) }] }),
+               'fuse: passes[1].covers must be a Uint32Array');
+  const pass = (parts) => run(coreA, { type: Request.FILL_PASS, options, direction: 'forward', parts });
+  assert.equal(pass([3]).message, 'parts: 3 is not a part (this fill has 3, numbered from 0)');
+  assert.equal(pass([1, 1]).message, 'parts: part 1 is listed twice');
+  assert.equal(pass(['x']).message, 'parts[0] = x: must be a part index (0, 1, …)');
+  assert.equal(pass(2).message, 'parts must be an array of part indices or null');
+  assert.deepEqual(Array.from(pass(null).covers), [7, 9, 11], 'null: every part, the whole pass');
+});
+
 // Two real threads (worker_threads), each with its own module instance, as two Web Workers in the page.
 const threads = [];
 after(() => Promise.all(threads.map((w) => w.terminate())));
@@ -129,8 +179,16 @@ test('two worker threads fill the knocked-out full-body trial exactly as one fil
     assert.equal((await w.request({ type: Request.KNOCKOUT, spec })).type, Reply.KNOCKED_OUT);
   }
   const options = { method: 'gomes2021' };
-  const split = await splitFill(a, b, options, { float64: true });
+  const progress = [];
+  const split = await splitFill([a, b], options, { float64: true, onProgress: (f) => progress.push(f) });
   const whole = await b.request({ type: Request.FILL, options, float64: true });
   assertSameFill(split, whole);
   assert.equal(split.report.samplesFilled, 2 * 240 * 6);
+  // The six markers knocked out fall in more than one part, so more than two jobs were shared out, and both
+  // threads ran some; progress rose to the fusion without going back.
+  assert.ok(split.split.jobs > 2, `${split.split.jobs} jobs`);
+  assert.ok(split.split.engines.every((e) => e.jobs > 0), JSON.stringify(split.split.engines));
+  assert.equal(split.split.engines.reduce((n, e) => n + e.jobs, 0), split.split.jobs);
+  const back = progress.findIndex((f, i) => f > 1 || (i > 0 && f < progress[i - 1]));
+  assert.ok(progress.length > 0 && back < 0, `progress went back at ${back}: ${progress.slice(Math.max(0, back - 3), back + 2)}`);
 });

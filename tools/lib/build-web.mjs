@@ -1,6 +1,7 @@
 #!/usr/bin/env node
 // Assembles the page into build/web/:
-//   index.html + ES modules + styles (import map to vendor/three), worker.js + protocol.js + the engine module
+//   index.html + ES modules + styles (import map to vendor/three), worker.js + protocol.js + split_fill.js (the
+//   bridge imports it) + the engine module
 //   (from wasm/ and build/wasm/), demo.c3d (made by gapfill-synth when it is built), sw.js (cache-first service
 //   worker for the served site), lesson.html (the guided lesson of web/lesson/ as a page of its own; its modules
 //   go to lesson/), and gapfill-offline.html: one self-contained file (page, three.js, worker and
@@ -64,7 +65,7 @@ const importMap = JSON.stringify({
 const dist = path.join(wasmBuild, 'dist');
 const engine = [];
 if (fs.existsSync(path.join(wasmSrc, 'worker.js'))) {
-  for (const f of ['worker.js', 'protocol.js']) engine.push([path.join(wasmSrc, f), f]);
+  for (const f of ['worker.js', 'protocol.js', 'split_fill.js']) engine.push([path.join(wasmSrc, f), f]);
   for (const f of ['gapfill_core.mjs', 'gapfill_core.wasm']) if (fs.existsSync(path.join(dist, f))) engine.push([path.join(dist, f), f]);
 }
 const hasModule = engine.some(([, f]) => f === 'gapfill_core.wasm');
@@ -130,6 +131,8 @@ const { build } = await import('vite');
 async function bundle(entry, rootDir) {
   const res = await build({
     configFile: false, logLevel: 'warn', root: rootDir, publicDir: false,
+    // The engine's client module, which the served site has beside the page's modules (copied above).
+    resolve: { alias: [{ find: /^\.\/split_fill\.js$/, replacement: path.join(wasmSrc, 'split_fill.js') }] },
     build: {
       write: false, minify: true, target: 'es2022', modulePreload: false, reportCompressedSize: false,
       assetsInlineLimit: 1 << 30,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include "comparator_util.h"
 #include "frame_problem.h"
@@ -81,6 +82,34 @@ bool RigidPrediction(const std::vector<double>& xyz, const std::vector<std::uint
 
 }  // namespace
 
+std::vector<std::vector<std::size_t>> PassParts(const Trial& trial, const std::vector<std::vector<std::size_t>>& aux) {
+  const std::size_t n = trial.markers();
+  std::vector<std::uint8_t> missing(n, 0);
+  for (std::size_t s = 0; s < trial.frames * n; ++s)
+    if (trial.state[s] == SampleState::kMissing) missing[s % n] = 1;
+  std::vector<std::size_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](std::size_t a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!missing[i]) continue;
+    for (std::size_t j : aux[i]) {
+      if (!missing[j]) continue;
+      const std::size_t ri = root(i), rj = root(j);
+      if (ri != rj) parent[std::max(ri, rj)] = std::min(ri, rj);  // a root is its part's smallest marker
+    }
+  }
+  std::vector<std::vector<std::size_t>> by_root(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (missing[i]) by_root[root(i)].push_back(i);
+  std::vector<std::vector<std::size_t>> parts;
+  for (auto& p : by_root)
+    if (!p.empty()) parts.push_back(std::move(p));
+  return parts;
+}
+
 double BackwardWeight(std::size_t frame, const Gap& gap, double steepness) {
   const double t = gap.length() > 1 ? static_cast<double>(frame - gap.first) / static_cast<double>(gap.length() - 1)
                                     : 0.5;
@@ -149,6 +178,17 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
   result.counters = {};
   std::vector<std::uint8_t> present(frames * n);
   for (std::size_t s = 0; s < frames * n; ++s) present[s] = trial.state[s] != SampleState::kMissing;
+  // The markers this pass estimates (settings.part, or every marker with a missing sample): only they need a
+  // filter, pair statistics and problems; a marker never missing is only ever read where it was measured.
+  std::vector<std::uint8_t> active(n, 0);
+  if (settings.part.empty()) {
+    for (std::size_t s = 0; s < frames * n; ++s) active[s % n] |= !present[s];
+  } else {
+    for (std::size_t m = 0; m < n && m < settings.part.size(); ++m) active[m] = settings.part[m] != 0;
+  }
+  std::vector<std::size_t> estimated_markers;
+  for (std::size_t m = 0; m < n; ++m)
+    if (active[m]) estimated_markers.push_back(m);
 
   // Pair statistics, A_i's pairs stored contiguously: pair (i, aux[i][k]) is first_pair[i] + k.
   std::vector<std::size_t> first_pair(n + 1, 0);
@@ -187,10 +227,12 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
     ++result.counters.frames;
 
     // 1. Who is what at f, and every participating filter's prediction (FilterPy: predict before update).
+    // A marker outside the part is known where measured and unavailable elsewhere (no marker of the part has it
+    // in its A_i then: PassParts).
     bool any_missing = false;
-    for (std::size_t m = 0; m < n; ++m) {
-      const std::size_t s = f * n + m;
-      at[m] = present[s] ? MarkerAt::kKnown : filters[m].started() ? MarkerAt::kToEstimate : MarkerAt::kUnavailable;
+    for (std::size_t m = 0; m < n; ++m) at[m] = present[f * n + m] ? MarkerAt::kKnown : MarkerAt::kUnavailable;
+    for (std::size_t m : estimated_markers) {
+      if (!present[f * n + m] && filters[m].started()) at[m] = MarkerAt::kToEstimate;
       if (at[m] != MarkerAt::kUnavailable) prediction[m] = filters[m].Predict(transition);
       any_missing = any_missing || at[m] == MarkerAt::kToEstimate;
       solved[m] = 0;
@@ -200,7 +242,7 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
     // 2. The frame's problems (§3.2): condition-1 markers alone, then the joint groups.
     if (any_missing) {
       sets.clear();
-      for (std::size_t m = 0; m < n; ++m)
+      for (std::size_t m : estimated_markers)
         if (at[m] == MarkerAt::kToEstimate) sets.push_back(SelectReconstructionMarkers(m, aux[m], at));
       auto set_of = [&](std::size_t m) -> const ReconstructionSet& {
         for (const auto& s : sets)
@@ -320,7 +362,7 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
     }
 
     // 3. The frame joins the statistics of the frames "processed so far" (used from the next frame on).
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i : estimated_markers) {
       if (!present[f * n + i]) continue;
       const Eigen::Vector3d pi = Point(result.xyz, f * n + i);
       const bool moved_i = has_prev && present[prev * n + i];
@@ -343,12 +385,12 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
 
     variance.swap(variance_now);
     if (settings.rigid_principle)
-      for (std::size_t m = 0; m < n; ++m)
+      for (std::size_t m : estimated_markers)
         if (trial.state[f * n + m] != SampleState::kMissing) last_measured[m] = f;
 
     // 4. Every present marker's filter is updated with position, velocity and acceleration (finite differences in
     // the pass direction; 0 where the previous samples are missing), measured or estimated (§3.1.2).
-    for (std::size_t m = 0; m < n; ++m) {
+    for (std::size_t m : estimated_markers) {
       const std::size_t s = f * n + m;
       if (!present[s]) {
         has_velocity[m] = 0;

@@ -31,7 +31,19 @@ struct PassSettings {
                                     // displacements below it give no velocity ratio (§3.2.2)
   // gomes2021_rigid's fourth principle (a RigidTerm per estimated marker, docs/algorithm.md): off for gomes2021.
   bool rigid_principle = false;
+  // The markers the pass estimates, 1 per marker: a union of parts (PassParts), or empty for every marker with a
+  // missing sample. Only these markers get a filter and pair statistics; the others are read where measured.
+  std::vector<std::uint8_t> part;
 };
+
+// The parts of a pass: the markers with a missing sample, grouped so that a marker's estimates depend only on the
+// markers of its own part. Marker i depends on j when j ∈ A_i and j has a missing sample (i's problems read j's
+// estimates, its statistics and donors j's positions); everything else a pass computes for i (its filter, its
+// pair statistics, its problems, the order of its problems within a frame) reads only i, A_i and measured
+// samples. So a pass run over a union of parts gives each of their markers what the whole pass gives it, bit for
+// bit, and the parts of a trial are independent chunks of its passes. Each part ascending; parts ordered by their
+// first marker.
+std::vector<std::vector<std::size_t>> PassParts(const Trial& trial, const std::vector<std::vector<std::size_t>>& aux);
 
 // Counters for benchmarks and tests (deterministic: no clocks).
 struct PassCounters {

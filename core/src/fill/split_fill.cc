@@ -1,7 +1,8 @@
-// Split fills (split_fill.h): one pass of gomes2021 alone, and the fusion of two passes inside Fill()'s
-// guarantees. The pass runs exactly as inside Fill() (same plan, same A_i, a SharedGain of its own, which computes
-// the same deterministic gain sequence), and the fusion is gomes::FuseLookups, the code Fill() fuses with, so the
-// result is Fill()'s bit for bit.
+// Split fills (split_fill.h): one pass of gomes2021 over some of its parts, and the fusion of passes inside
+// Fill()'s guarantees. A pass runs exactly as inside Fill() (same plan, same A_i, a SharedGain of its own, which
+// computes the same deterministic gain sequence; a part gives its markers what the whole pass gives them,
+// gomes::PassParts), and the fusion is gomes::FuseLookups, the code Fill() fuses with, so the result is Fill()'s
+// bit for bit.
 #include "gapfill/split_fill.h"
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "gapfill/error.h"
 #include "gapfill/gaps.h"
@@ -78,7 +80,7 @@ std::uint64_t Fingerprint(const Trial& trial, const FillOptions& o, const Trial*
   return d.value();
 }
 
-// Does this pass serve gap g in the plan (the gaps whose samples Fuse takes from it)?
+// Does a pass in `direction` serve gap g in the plan (the gaps whose samples Fuse takes from it)?
 bool Serves(const gomes::Plan& plan, PassDirection direction, const Gap& g) {
   return direction == PassDirection::kForward ? plan.ForwardReaches(g) : plan.BackwardServes(g);
 }
@@ -87,45 +89,69 @@ bool Needed(const gomes::Plan& plan, PassDirection direction) {
   return direction == PassDirection::kForward ? plan.need_forward : plan.need_backward;
 }
 
-// Checks one pass given to FuseFillPasses against the trial; the message names the pass and what differs.
-void CheckPass(const PassEstimates* pass, PassDirection slot, const gomes::Plan& plan, const Trial& trial,
-               std::uint64_t fingerprint) {
-  const std::string name = std::string(PassDirectionName(slot)) + " pass";
-  if (!pass) {
-    if (Needed(plan, slot))
-      throw Error(ErrorKind::kInvalidOptions,
-                  name + ": needed (a gap has a valid sample " +
-                      (slot == PassDirection::kForward ? "before" : "after") + " it) but not given");
-    return;
-  }
-  if (pass->direction != slot)
+bool SameSplitOptions(const FillOptions& a, const FillOptions& b) {
+  return a.method == b.method && a.max_auxiliary_markers == b.max_auxiliary_markers &&
+         a.auxiliary_distance_sd_mm == b.auxiliary_distance_sd_mm && a.ukf_alpha == b.ukf_alpha &&
+         a.ukf_beta == b.ukf_beta && a.ukf_kappa == b.ukf_kappa && a.measurement_error_mm == b.measurement_error_mm &&
+         a.bidirectional == b.bidirectional;
+}
+
+// Checks what one pass given to FuseFillPasses says of itself against the trial; `name` names it in messages.
+void CheckPass(const PassEstimates& pass, const std::string& name, const Trial& trial, std::uint64_t fingerprint) {
+  if (pass.cancelled) throw Error(ErrorKind::kInvalidOptions, name + ": it was cancelled; run it again");
+  if (pass.frames != trial.frames || pass.markers != trial.markers())
     throw Error(ErrorKind::kInvalidOptions,
-                name + ": the estimates given are of the " + std::string(PassDirectionName(pass->direction)) +
-                    " pass");
-  if (pass->cancelled) throw Error(ErrorKind::kInvalidOptions, name + ": it was cancelled; run it again");
-  if (pass->frames != trial.frames || pass->markers != trial.markers())
-    throw Error(ErrorKind::kInvalidOptions,
-                name + ": it ran on a trial of " + std::to_string(pass->frames) + " frames × " +
-                    std::to_string(pass->markers) + " markers; this one has " + std::to_string(trial.frames) +
+                name + ": it ran on a trial of " + std::to_string(pass.frames) + " frames × " +
+                    std::to_string(pass.markers) + " markers; this one has " + std::to_string(trial.frames) +
                     " × " + std::to_string(trial.markers()));
-  if (pass->fingerprint != fingerprint)
+  if (pass.fingerprint != fingerprint)
     throw Error(ErrorKind::kInvalidOptions,
                 name + ": it ran on other samples, another calibration or other gomes2021 options than this fill's");
-  if (pass->xyz.size() != 3 * pass->samples.size())
-    throw Error(ErrorKind::kInvalidOptions, name + ": " + std::to_string(pass->samples.size()) + " samples but " +
-                                                std::to_string(pass->xyz.size()) + " coordinates (3 per sample)");
-  const std::size_t total = trial.frames * trial.markers();
-  for (std::size_t i = 0; i < pass->samples.size(); ++i) {
-    const std::size_t s = pass->samples[i];
-    if (i > 0 && s <= pass->samples[i - 1])
+  if (pass.xyz.size() != 3 * pass.samples.size())
+    throw Error(ErrorKind::kInvalidOptions, name + ": " + std::to_string(pass.samples.size()) + " samples but " +
+                                                std::to_string(pass.xyz.size()) + " coordinates (3 per sample)");
+  const std::size_t n = trial.markers();
+  for (std::size_t k = 0; k < pass.covers.size(); ++k)
+    if (pass.covers[k] >= n || (k > 0 && pass.covers[k] <= pass.covers[k - 1]))
+      throw Error(ErrorKind::kInvalidOptions, name + ": the markers it covers are not ascending marker indices (at "
+                                                     "entry " + std::to_string(k) + ")");
+  const std::size_t total = trial.frames * n;
+  for (std::size_t i = 0; i < pass.samples.size(); ++i) {
+    const std::size_t s = pass.samples[i];
+    if (i > 0 && s <= pass.samples[i - 1])
       throw Error(ErrorKind::kInvalidOptions, name + ": samples are not in ascending order (at entry " +
                                                   std::to_string(i) + ")");
     if (s >= total || trial.state[s] != SampleState::kMissing)
       throw Error(ErrorKind::kInvalidOptions, name + ": entry " + std::to_string(i) + " (sample " +
                                                   std::to_string(s) + ") is not a missing sample of the trial");
+    if (!std::binary_search(pass.covers.begin(), pass.covers.end(), static_cast<std::uint32_t>(s % n)))
+      throw Error(ErrorKind::kInvalidOptions, name + ": entry " + std::to_string(i) + " (sample " +
+                                                  std::to_string(s) + ") is of marker " + trial.labels[s % n] +
+                                                  ", which it does not cover");
   }
 }
 
+// The estimates of one direction gathered from its passes, ascending by sample.
+struct Gathered {
+  std::vector<std::uint32_t> samples;
+  std::vector<double> xyz;
+};
+
+Gathered Gather(const std::vector<const PassEstimates*>& passes) {
+  std::vector<std::pair<std::uint32_t, const double*>> all;
+  for (const PassEstimates* p : passes)
+    for (std::size_t i = 0; i < p->samples.size(); ++i) all.emplace_back(p->samples[i], &p->xyz[3 * i]);
+  std::sort(all.begin(), all.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });  // unique: the covers are disjoint
+  Gathered g;
+  g.samples.reserve(all.size());
+  g.xyz.reserve(3 * all.size());
+  for (const auto& [s, xyz] : all) {
+    g.samples.push_back(s);
+    g.xyz.insert(g.xyz.end(), xyz, xyz + 3);
+  }
+  return g;
+}
 
 }  // namespace
 
@@ -139,16 +165,68 @@ SplitPasses NeededPasses(const Trial& trial, const FillOptions& options) {
   return {plan.need_forward, plan.need_backward};
 }
 
-PassEstimates RunFillPass(const Trial& trial, const FillOptions& options, PassDirection direction,
-                          const ProgressFn& progress_fn, const Trial* calibration) {
+struct SplitFill::Impl {
+  const Trial& trial;
+  const Trial* calibration;
+  FillOptions options;
+  std::uint64_t fingerprint;
+  std::vector<Gap> gaps;
+  gomes::Plan plan;
+  std::vector<SplitPart> parts;
+};
+
+SplitFill::SplitFill(const Trial& trial, const FillOptions& options, const Trial* calibration) {
   CheckSplitRequest(trial, options, calibration);
+  std::vector<Gap> gaps = FindGaps(trial);
+  gomes::Plan plan = gomes::MakePlan(trial, options, calibration, gaps);
+  std::vector<SplitPart> parts;
+  for (const auto& markers : gomes::PassParts(trial, plan.aux)) {
+    SplitPart part;
+    part.markers.assign(markers.begin(), markers.end());
+    for (const Gap& g : gaps)
+      if (std::binary_search(markers.begin(), markers.end(), g.marker)) part.gap_samples += g.length();
+    parts.push_back(std::move(part));
+  }
+  const std::uint64_t fingerprint = Fingerprint(trial, options, calibration);
+  impl_.reset(new Impl{trial, calibration, options, fingerprint, std::move(gaps), std::move(plan), std::move(parts)});
+}
+
+SplitFill::~SplitFill() = default;
+
+SplitPasses SplitFill::passes() const { return {impl_->plan.need_forward, impl_->plan.need_backward}; }
+
+const std::vector<SplitPart>& SplitFill::parts() const { return impl_->parts; }
+
+bool SplitFill::PreparedFor(const Trial& trial, const FillOptions& options, const Trial* calibration) const {
+  return &trial == &impl_->trial && calibration == impl_->calibration && SameSplitOptions(options, impl_->options);
+}
+
+PassEstimates SplitFill::Run(PassDirection direction, const std::vector<std::size_t>& part_indices,
+                             const ProgressFn& progress_fn) const {
+  const Impl& im = *impl_;
+  const Trial& trial = im.trial;
+  const gomes::Plan& plan = im.plan;
   const double start = NowSeconds();
+  const std::size_t n = trial.markers();
   PassEstimates out;
   out.direction = direction;
   out.frames = trial.frames;
-  out.markers = trial.markers();
-  out.fingerprint = Fingerprint(trial, options, calibration);
-  const std::vector<Gap> gaps = FindGaps(trial);
+  out.markers = n;
+  out.fingerprint = im.fingerprint;
+  gomes::PassSettings settings = plan.pass;
+  settings.part.assign(n, 0);
+  for (std::size_t k : part_indices) {
+    if (k >= im.parts.size())
+      throw Error(ErrorKind::kInvalidOptions, "parts: " + std::to_string(k) + " is not a part (this fill has " +
+                                                  std::to_string(im.parts.size()) + ", numbered from 0)");
+    for (std::uint32_t m : im.parts[k].markers) {
+      if (settings.part[m])
+        throw Error(ErrorKind::kInvalidOptions, "parts: part " + std::to_string(k) + " is listed twice");
+      settings.part[m] = 1;
+      out.covers.push_back(m);
+    }
+  }
+  std::sort(out.covers.begin(), out.covers.end());
   Progress progress(progress_fn);
   auto finish = [&](bool cancelled) {
     out.cancelled = cancelled;
@@ -156,43 +234,107 @@ PassEstimates RunFillPass(const Trial& trial, const FillOptions& options, PassDi
     out.seconds = NowSeconds() - start;
     return out;
   };
-  if (!Needed(gomes::PlanPasses(trial, options, gaps), direction)) return finish(!progress.Update(1.0, "done"));
+  // The gaps of these parts that this pass serves, and how far the pass must go for them: frames beyond the last
+  // one they need cannot change their estimates.
+  const bool forward = direction == PassDirection::kForward;
+  auto serves = [&](const Gap& g) { return settings.part[g.marker] && Serves(plan, direction, g); };
+  bool any = false;
+  std::size_t stop = forward ? 0 : trial.frames - 1;
+  for (const Gap& g : im.gaps) {
+    if (!serves(g)) continue;
+    any = true;
+    stop = forward ? std::max(stop, g.last) : std::min(stop, g.first);
+  }
+  if (!Needed(plan, direction) || !any) return finish(!progress.Update(1.0, "done"));
 
-  if (!progress.Update(0.0, "auxiliary markers")) return finish(true);
-  const gomes::Plan plan = gomes::MakePlan(trial, options, calibration, gaps);
-  if (!progress.Update(0.05, "auxiliary markers")) return finish(true);
+  if (!progress.Update(0.0, forward ? "forward pass" : "backward pass")) return finish(true);
   gomes::SharedGain gain(plan.ukf);
   gomes::PassResult result;
-  const bool forward = direction == PassDirection::kForward;
-  if (!gomes::RunPass(trial, plan.aux, forward ? gomes::Direction::kForward : gomes::Direction::kBackward,
-                      forward ? plan.forward_stop : plan.backward_stop, plan.pass, gain, progress,
-                      forward ? "forward pass" : "backward pass", 0.05, 1.0, result))
+  if (!gomes::RunPass(trial, plan.aux, forward ? gomes::Direction::kForward : gomes::Direction::kBackward, stop,
+                      settings, gain, progress, forward ? "forward pass" : "backward pass", 0.0, 1.0, result))
     return finish(true);
 
   out.problems = result.counters.problems;
   out.iterations = result.counters.iterations;
   // Only the samples Fuse will take from this pass: those it estimated inside the gaps it serves, ascending.
-  gomes::CompactPass(result, gaps, trial.markers(), [&](const Gap& g) { return Serves(plan, direction, g); },
-                     out.samples, out.xyz);
+  gomes::CompactPass(result, im.gaps, n, serves, out.samples, out.xyz);
   progress.Update(1.0, "done");
   return finish(false);
 }
 
-FillResult FuseFillPasses(const Trial& trial, const FillOptions& options, const PassEstimates* forward,
-                          const PassEstimates* backward, const ProgressFn& progress,
+PassEstimates SplitFill::RunAll(PassDirection direction, const ProgressFn& progress) const {
+  std::vector<std::size_t> all(impl_->parts.size());
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
+  return Run(direction, all, progress);
+}
+
+PassEstimates RunFillPass(const Trial& trial, const FillOptions& options, PassDirection direction,
+                          const ProgressFn& progress, const Trial* calibration) {
+  // Progress over [0, 1] as before the plan was separate: 5 % for A_i, the rest for the pass.
+  Progress outer(progress);
+  if (!outer.Update(0.0, "auxiliary markers")) {
+    PassEstimates cancelled;
+    cancelled.direction = direction;
+    cancelled.frames = trial.frames;
+    cancelled.markers = trial.markers();
+    cancelled.cancelled = true;
+    return cancelled;
+  }
+  const SplitFill split(trial, options, calibration);
+  return split.RunAll(direction, [&](double fraction, std::string_view stage) {
+    return outer.Update(0.05 + 0.95 * fraction, stage);
+  });
+}
+
+FillResult FuseFillPasses(const Trial& trial, const FillOptions& options,
+                          const std::vector<const PassEstimates*>& given, const ProgressFn& progress,
                           const Trial* calibration) {
   CheckSplitRequest(trial, options, calibration);
   const std::vector<Gap> gaps = FindGaps(trial);
   const gomes::Plan plan = gomes::PlanPasses(trial, options, gaps);
   const std::uint64_t fingerprint = Fingerprint(trial, options, calibration);
-  CheckPass(forward, PassDirection::kForward, plan, trial, fingerprint);
-  CheckPass(backward, PassDirection::kBackward, plan, trial, fingerprint);
-  const gomes::PassLookup f = forward ? gomes::LookupOf(forward->samples, forward->xyz) : gomes::PassLookup();
-  const gomes::PassLookup b = backward ? gomes::LookupOf(backward->samples, backward->xyz) : gomes::PassLookup();
+  const std::size_t n = trial.markers();
+  std::vector<const PassEstimates*> by_direction[2];
+  for (const PassEstimates* p : given) {
+    if (!p) continue;
+    const std::string name = std::string(PassDirectionName(p->direction)) + " pass";
+    CheckPass(*p, name, trial, fingerprint);
+    if (Needed(plan, p->direction)) by_direction[p->direction == PassDirection::kForward ? 0 : 1].push_back(p);
+  }
+  // Every marker a needed pass serves is covered by exactly one pass of that direction.
+  for (const PassDirection d : {PassDirection::kForward, PassDirection::kBackward}) {
+    if (!Needed(plan, d)) continue;
+    const auto& passes = by_direction[d == PassDirection::kForward ? 0 : 1];
+    const std::string name = std::string(PassDirectionName(d)) + " pass";
+    const std::string why = d == PassDirection::kForward ? "before" : "after";
+    if (passes.empty())
+      throw Error(ErrorKind::kInvalidOptions, name + ": needed (a gap has a valid sample " + why + " it) but not given");
+    std::vector<int> covered(n, 0);
+    for (const PassEstimates* p : passes)
+      for (std::uint32_t m : p->covers)
+        if (++covered[m] == 2)
+          throw Error(ErrorKind::kInvalidOptions, name + ": marker " + trial.labels[m] + " is covered twice");
+    for (const Gap& g : gaps)
+      if (Serves(plan, d, g) && covered[g.marker] == 0)
+        throw Error(ErrorKind::kInvalidOptions, name + ": needed for marker " + trial.labels[g.marker] +
+                                                    " (a gap has a valid sample " + why + " it) but no pass covers it");
+  }
+  const Gathered f = Gather(by_direction[0]), b = Gather(by_direction[1]);
+  const gomes::PassLookup fl = gomes::LookupOf(f.samples, f.xyz), bl = gomes::LookupOf(b.samples, b.xyz);
   return GuardedFill(trial, options, progress, calibration, [&](Trial& out, MethodContext& context) {
-    gomes::FuseLookups(out, plan, context.gaps, plan.need_forward && forward ? &f : nullptr,
-                       plan.need_backward && backward ? &b : nullptr, options.fusion_steepness, context.progress);
+    gomes::FuseLookups(out, plan, context.gaps, plan.need_forward ? &fl : nullptr,
+                       plan.need_backward ? &bl : nullptr, options.fusion_steepness, context.progress);
   });
+}
+
+FillResult FuseFillPasses(const Trial& trial, const FillOptions& options, const PassEstimates* forward,
+                          const PassEstimates* backward, const ProgressFn& progress, const Trial* calibration) {
+  for (const auto& [pass, slot] : {std::pair{forward, PassDirection::kForward}, {backward, PassDirection::kBackward}})
+    if (pass && pass->direction != slot)
+      throw Error(ErrorKind::kInvalidOptions, std::string(PassDirectionName(slot)) +
+                                                  " pass: the estimates given are of the " +
+                                                  std::string(PassDirectionName(pass->direction)) + " pass");
+  return FuseFillPasses(trial, options, std::vector<const PassEstimates*>{forward, backward}, progress, calibration);
 }
 
 }  // namespace gapfill
