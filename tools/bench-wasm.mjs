@@ -59,6 +59,7 @@ for (let i = 0; i < runs; i++) {
   nativeFill.push(1000 * JSON.parse(fs.readFileSync(report, 'utf8')).seconds);
 }
 series('native: gapfill fill, the fill (report)', nativeFill);
+coreSpeeds('before');
 series('native: gapfill fill, whole process', nativeWall);
 const native = median(nativeFill);
 
@@ -107,22 +108,28 @@ for (const w of [a, b]) {
   if (r.type !== 'loaded') throw new Error(r.message);
 }
 const timed = async (f) => { const t = performance.now(); const r = await f(); if (r.type !== 'filled') throw new Error(r.message); return { ms: performance.now() - t, r }; };
-const oneThread = () => timed(() => b.request({ type: 'fill', options, float64: true }));
+const oneThread = (w = b) => timed(() => w.request({ type: 'fill', options, float64: true }));
 const twoThreads = () => timed(() => splitFill([a, b], options, { float64: true }));
 const firstTwo = await twoThreads();  // both instances' first fill work (each ran one pass)
 const firstOne = await oneThread();
 line('threads: two workers, first fill', ms(firstTwo.ms));
 line('threads: one worker, second fill of its instance', ms(firstOne.ms));
-const one = [], two = [], busiest = [];
+// One worker is timed in each thread (the OS keeps a busy thread on its core, and the cores of a virtual machine
+// need not be equally fast); the faster thread's median is the one-worker figure, so a slow core cannot flatter
+// the two-worker ratio.
+const oneA = [], oneB = [], two = [], busiest = [];
 let schedule = null;
 for (let i = 0; i < runs; i++) {
-  one.push((await oneThread()).ms);
+  oneA.push((await oneThread(a)).ms);
+  oneB.push((await oneThread(b)).ms);
   const t2 = await twoThreads();
   two.push(t2.ms);
   schedule = t2.r.split;
   busiest.push(1000 * Math.max(...schedule.engines.map((e) => e.seconds)));
 }
-series('threads: one worker, warm fill (request → reply)', one);
+series('threads: one worker (thread 1), warm fill (request → reply)', oneA);
+series('threads: one worker (thread 2), warm fill (request → reply)', oneB);
+const one = median(oneA) <= median(oneB) ? oneA : oneB;
 series('threads: two workers, warm fill (request → reply)', two);
 console.log(`split: ${schedule.jobs} jobs (the two passes × their parts); last run: ` +
             schedule.engines.map((e, k) => `worker ${k + 1} ${e.jobs} jobs, ${(1000 * e.seconds).toFixed(1)} ms, ${e.iterations} iterations`).join('; '));
@@ -181,11 +188,38 @@ const ratio = wasm / native, speedup = median(one) / median(two);
 console.log('');
 console.log(`WASM warm / native:            ${ratio.toFixed(2)} ×  (target ≤ 1.6)  ${ratio <= 1.6 ? 'met' : 'MISSED'}`);
 console.log(`WASM first / native:           ${(first.fill / native).toFixed(2)} ×`);
-console.log(`one worker / two workers:      ${speedup.toFixed(2)} ×  (target ≥ 1.6)  ${speedup >= 1.6 ? 'met' : 'MISSED'}`);
+console.log(`one worker / two workers:      ${speedup.toFixed(2)} ×  (target ≥ 1.6)  ${speedup >= 1.6 ? 'met' : 'MISSED'}  (one worker: the faster thread's median)`);
 console.log(`two workers / native:          ${(median(two) / native).toFixed(2)} ×`);
 console.log(`one worker / (slower pass + fuse): ${ideal.toFixed(2)} × wall, ${cpuIdeal.toFixed(2)} × CPU time  (the best two whole passes could give)`);
 console.log(`one worker / (busier worker's jobs + fuse): ${(median(one) / (median(busiest) + median(parts.fuse))).toFixed(2)} ×  (the best this split could give)`);
+coreSpeeds('after');
 console.log(`load average at the end: ${load()}`);
+
+// What the machine's cores give (a virtual machine's cores need not be equal, nor stay so): the native fill pinned
+// to each core alone, then on both at once (taskset, 3 runs each, medians). "Capacity" is the throughput of the two
+// at once over the faster core's alone: the most two workers could be faster than one at that moment.
+function coreSpeeds(when) {
+  if (spawnSync('taskset', ['--version']).error) { console.log('cores: taskset not found, not compared'); return; }
+  const fill = (c, tag) => ['-c', String(c), cli, 'fill', input, '-o', path.join(work, `filled-core${tag}.c3d`), '--report', path.join(work, `report-core${tag}.json`)];
+  const seconds = (tag) => JSON.parse(fs.readFileSync(path.join(work, `report-core${tag}.json`), 'utf8')).seconds * 1000;
+  const cores = os.cpus().length;
+  const alone = [];
+  for (let c = 0; c < cores; c++) {
+    const t = [];
+    for (let i = 0; i < 3; i++) { execFileSync('taskset', fill(c, c), { stdio: 'ignore' }); t.push(seconds(c)); }
+    alone.push(median(t));
+  }
+  const together = Array.from({ length: cores }, () => []);
+  for (let i = 0; i < 3; i++) {
+    const script = Array.from({ length: cores }, (_, c) => `taskset ${fill(c, c).map((x) => `'${x}'`).join(' ')} >/dev/null 2>&1 &`).join(' ') + ' wait';
+    execFileSync('sh', ['-c', script]);
+    for (let c = 0; c < cores; c++) together[c].push(seconds(c));
+  }
+  const both = together.map(median);
+  const capacity = both.reduce((a, t) => a + 1 / t, 0) * Math.min(...alone);
+  line(`cores ${when}: native fill pinned, alone / all at once`, `${capacity.toFixed(2)} ×`,
+       `capacity; ${alone.map((t, c) => `cpu${c} ${t.toFixed(0)} / ${both[c].toFixed(0)} ms`).join(', ')}`);
+}
 
 // Chromium: a module worker (worker.js + gapfill_core.mjs/.wasm streamed over HTTP) from new Worker to 'ready'.
 async function browserLoad() {
