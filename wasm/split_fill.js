@@ -16,12 +16,27 @@
 // auxiliary markers) and reuses the plan for all its jobs. Fewer than two jobs: one 'fill' in the first engine.
 import { Reply, Request, transferablesOf } from './protocol.js';
 
-/** The jobs of a passPlan reply: [{direction, parts: [k], weight}], heaviest first, forward before backward. */
-export function splitJobs(plan) {
+/**
+ * The jobs of a passPlan reply: [{direction, parts: [k, …], weight}], heaviest first, forward before backward.
+ * Each pass needed gives one job per part, or, with more parts than `perPass`, its parts packed into `perPass`
+ * jobs of about equal weight (largest part first into the lightest job): every job copies the trial once, which
+ * matters on a big trial with many parts.
+ */
+export function splitJobs(plan, perPass = 8) {
   const jobs = [];
   for (const direction of ['forward', 'backward']) {
     if (!plan[direction]) continue;
-    plan.parts.forEach((part, k) => jobs.push({ direction, parts: [k], weight: Math.max(1, part.samples) }));
+    const order = plan.parts.map((part, k) => ({ k, weight: Math.max(1, part.samples) }))
+      .sort((a, b) => b.weight - a.weight || a.k - b.k);
+    const bins = [];
+    for (const { k, weight } of order) {
+      if (bins.length < perPass) { bins.push({ direction, parts: [k], weight }); continue; }
+      const lightest = bins.reduce((a, b) => (b.weight < a.weight ? b : a));
+      lightest.parts.push(k);
+      lightest.weight += weight;
+    }
+    for (const bin of bins) bin.parts.sort((a, b) => a - b);
+    jobs.push(...bins);
   }
   return jobs.sort((a, b) => b.weight - a.weight || (a.direction === b.direction ? a.parts[0] - b.parts[0] : a.direction === 'forward' ? -1 : 1));
 }
@@ -43,7 +58,7 @@ export async function splitFill(engines, options, { float64 = false, onProgress 
     return plan;
   }
   stillWanted();
-  const jobs = splitJobs(plan);
+  const jobs = splitJobs(plan, 4 * engines.length);
   if (jobs.length < 2 || engines.length < 2) {
     const whole = await engines[0].request({ type: Request.FILL, options, float64 }, { onProgress });
     if (whole.type === Reply.FILLED) whole.split = null;

@@ -171,7 +171,7 @@ export class WorkerBridge {
     if (!helperReady) return this.request({ type: 'fill', options }, { onProgress });
     // The passes and their parts, shared out between the two workers (wasm/split_fill.js); one 'fill' when there
     // are fewer than two jobs.
-    if (splitJobs(needs).length >= 2) this.splitFills++;
+    if (splitJobs(needs, 8).length >= 2) this.splitFills++;  // as splitFill shares it out between two
     const self = { request: (message, opts) => this.request(message, opts) };
     return splitFill([self, helper], options, { onProgress, stillWanted, plan: needs });
   }

@@ -9,6 +9,7 @@ import { test, after } from 'node:test';
 import { ErrorKind, REPLIES, Reply, Request, transferablesOf } from '../../wasm/protocol.js';
 import { handle } from '../../wasm/worker.js';
 import { splitFill, startNodeWorker } from '../../wasm/node_worker.mjs';
+import { splitJobs } from '../../wasm/split_fill.js';
 import { dist, loadCore, sharedFile, skipWithoutShared, straightLinesCsv } from './support.mjs';
 
 const [coreA, coreB, coreC] = await Promise.all([loadCore(), loadCore(), loadCore()]);
@@ -162,6 +163,39 @@ test('the parts of each pass, run alternately in two instances and fused: the sa
   assert.equal(pass(['x']).message, 'parts[0] = x: must be a part index (0, 1, …)');
   assert.equal(pass(2).message, 'parts must be an array of part indices or null');
   assert.deepEqual(Array.from(pass(null).covers), [7, 9, 11], 'null: every part, the whole pass');
+});
+
+test('splitJobs: one job per part and pass, heaviest first; many parts packed into a few jobs of about equal weight', () => {
+  const parts = [{ markers: [7], samples: 50 }, { markers: [9], samples: 70 }, { markers: [11], samples: 30 }];
+  assert.deepEqual(splitJobs({ forward: true, backward: true, parts }).map((j) => `${j.direction[0]}${j.parts}:${j.weight}`),
+                   ['f1:70', 'b1:70', 'f0:50', 'b0:50', 'f2:30', 'b2:30']);
+  assert.deepEqual(splitJobs({ forward: false, backward: true, parts }).map((j) => j.direction), ['backward', 'backward', 'backward']);
+  const many = Array.from({ length: 30 }, (_, k) => ({ markers: [k], samples: 10 + ((k * 37) % 90) }));
+  const jobs = splitJobs({ forward: true, backward: true, parts: many }, 8);
+  assert.equal(jobs.length, 16);
+  for (const direction of ['forward', 'backward']) {
+    const mine = jobs.filter((j) => j.direction === direction);
+    assert.deepEqual(mine.flatMap((j) => j.parts).sort((a, b) => a - b), many.map((_, k) => k), 'each part once');
+    for (const j of mine) assert.equal(j.weight, j.parts.reduce((a, k) => a + many[k].samples, 0));
+    const w = mine.map((j) => j.weight);
+    assert.ok(Math.max(...w) - Math.min(...w) <= 99, `weights ${w}`);
+  }
+  for (let i = 1; i < jobs.length; i++) assert.ok(jobs[i - 1].weight >= jobs[i].weight);
+});
+
+test('splitFill over engines that hold different trials returns the fusion\'s refusal, and one fill when there is one job', async () => {
+  loadAll([coreA], 'parts.csv', threePartsCsv());
+  loadAll([coreB], 'other.csv', straightLinesCsv(300, 12, (f, m) => (m === 7 && f >= 40 && f < 95) || (m === 9 && f >= 60 && f < 130) ||
+                                                                    (m === 11 && f < 30)));  // marker 7's gap longer
+  const engine = (core) => ({ request: async (message) => run(core, message) });
+  const options = { method: 'gomes2021' };
+  const refused = await splitFill([engine(coreA), engine(coreB)], options);
+  assert.equal(refused.type, Reply.ERROR);
+  assert.match(refused.message, /pass: it ran on other samples, another calibration or other gomes2021 options than this fill's/);
+  loadAll([coreA, coreB, coreC], 'one-pass.csv', straightLinesCsv(200, 5, (f, m) => m === 2 && f >= 50 && f < 90));
+  const single = await splitFill([engine(coreA), engine(coreB)], { method: 'gomes2021', bidirectional: false }, { float64: true });
+  assert.equal(single.split, null, 'one part, one pass: one fill');
+  assertSameFill(single, run(coreC, { type: Request.FILL, options: { method: 'gomes2021', bidirectional: false }, float64: true }));
 });
 
 // Two real threads (worker_threads), each with its own module instance, as two Web Workers in the page.
