@@ -246,16 +246,21 @@ TEST(SplitFill, ACancelledFusionReturnsTheTrialUnchanged) {
   EXPECT_EQ(std::memcmp(r.trial.xyz.data(), t.xyz.data(), t.xyz.size() * sizeof(double)), 0);
 }
 
-// The message of the Error FuseFillPasses throws (and fails the test when it throws none).
-std::string FuseError(const Trial& t, const FillOptions& o, const PassEstimates* f, const PassEstimates* b) {
+// The message of the invalid-options Error that `call` throws (and fails the test when it throws none).
+template <typename Call>
+std::string InvalidOptionsMessage(Call call) {
   try {
-    FuseFillPasses(t, o, f, b);
+    call();
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kInvalidOptions);
     return e.what();
   }
   ADD_FAILURE() << "expected an error";
   return "";
+}
+
+std::string FuseError(const Trial& t, const FillOptions& o, const PassEstimates* f, const PassEstimates* b) {
+  return InvalidOptionsMessage([&] { FuseFillPasses(t, o, f, b); });
 }
 
 TEST(SplitFill, RefusesPassesThatDoNotBelongToTheTrialOrOptions) {
@@ -369,14 +374,7 @@ TEST(SplitFill, PartsAreIndependentChunksOfAPass) {
 }
 
 std::string FuseListError(const Trial& t, const std::vector<const PassEstimates*>& passes) {
-  try {
-    FuseFillPasses(t, FillOptions{}, passes);
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInvalidOptions);
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an error";
-  return "";
+  return InvalidOptionsMessage([&] { FuseFillPasses(t, FillOptions{}, passes); });
 }
 
 TEST(SplitFill, RefusesPartsMissingOrGivenTwice) {
@@ -388,7 +386,8 @@ TEST(SplitFill, RefusesPartsMissingOrGivenTwice) {
   const PassEstimates all = split.RunAll(PassDirection::kForward);
   const std::string first_of_1 = t.labels[split.parts()[1].markers.front()];
   EXPECT_EQ(FuseListError(t, {&f0, &b}),
-            "forward pass: needed for marker " + first_of_1 + " (a gap has a valid sample before it) but no pass covers it");
+            "forward pass: needed for marker " + first_of_1 +
+                " (a gap has a valid sample before it) but no pass covers it");
   EXPECT_EQ(FuseListError(t, {&f0, &all, &b}),
             "forward pass: marker " + t.labels[split.parts()[0].markers.front()] + " is covered twice");
   PassEstimates stray = f0;  // one more sample, of a marker it does not cover
@@ -406,19 +405,10 @@ TEST(SplitFill, RefusesPartsMissingOrGivenTwice) {
   EXPECT_EQ(FuseListError(t, {&stray, &b}), "forward pass: entry " + std::to_string(f0.samples.size()) +
                                                 " (sample " + std::to_string(s) + ") is of marker " +
                                                 t.labels[s % t.markers()] + ", which it does not cover");
-  try {
-    split.Run(PassDirection::kForward, {0, 0});
-    ADD_FAILURE() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "parts: part 0 is listed twice");
-  }
-  try {
-    split.Run(PassDirection::kForward, {split.parts().size()});
-    ADD_FAILURE() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), "parts: " + std::to_string(split.parts().size()) + " is not a part (this fill has " +
-                                         std::to_string(split.parts().size()) + ", numbered from 0)");
-  }
+  EXPECT_EQ(InvalidOptionsMessage([&] { split.Run(PassDirection::kForward, {0, 0}); }), "parts: part 0 is listed twice");
+  const std::string count = std::to_string(split.parts().size());
+  EXPECT_EQ(InvalidOptionsMessage([&] { split.Run(PassDirection::kForward, {split.parts().size()}); }),
+            "parts: " + count + " is not a part (this fill has " + count + ", numbered from 0)");
 }
 
 TEST(SplitFill, APreparedSplitKnowsWhatItWasPreparedFor) {

@@ -13,7 +13,6 @@
 // depend only on the markers of its part (gomes::PassParts: the markers with gaps, linked where one is an
 // auxiliary marker of the other), so the parts of a pass are independent chunks (wasm/README.md, "Parts").
 #pragma once
-#pragma once
 
 #include <cstddef>
 #include <cstdint>
@@ -99,8 +98,9 @@ PassEstimates RunFillPass(const Trial& trial, const FillOptions& options, PassDi
 // when a pass was cancelled, or was run on another trial, calibration or other gomes2021 options
 // (fusion_steepness and max_gap_frames are applied here and may differ), or when its samples are not inside the
 // trial's gaps of the markers it covers.
-FillResult FuseFillPasses(const Trial& trial, const FillOptions& options, const std::vector<const PassEstimates*>& passes,
-                          const ProgressFn& progress = {}, const Trial* calibration = nullptr);
+FillResult FuseFillPasses(const Trial& trial, const FillOptions& options,
+                          const std::vector<const PassEstimates*>& passes, const ProgressFn& progress = {},
+                          const Trial* calibration = nullptr);
 // The same for one whole pass per direction (either may be null where not needed), each checked to be of its slot's
 // direction.
 FillResult FuseFillPasses(const Trial& trial, const FillOptions& options, const PassEstimates* forward,

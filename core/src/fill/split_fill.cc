@@ -308,7 +308,8 @@ FillResult FuseFillPasses(const Trial& trial, const FillOptions& options,
     const std::string name = std::string(PassDirectionName(d)) + " pass";
     const std::string why = d == PassDirection::kForward ? "before" : "after";
     if (passes.empty())
-      throw Error(ErrorKind::kInvalidOptions, name + ": needed (a gap has a valid sample " + why + " it) but not given");
+      throw Error(ErrorKind::kInvalidOptions,
+                  name + ": needed (a gap has a valid sample " + why + " it) but not given");
     std::vector<int> covered(n, 0);
     for (const PassEstimates* p : passes)
       for (std::uint32_t m : p->covers)
