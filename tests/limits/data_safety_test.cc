@@ -221,7 +221,7 @@ TEST(DataSafety, EveryWriterRefusesATrialItCouldNotGiveBack) {
   for (FileFormat f : formats)
     if (f != FileFormat::kC3d) EXPECT_THROW(WriteTrial(label, f), Error) << FormatName(f);
   // A control character (a C3D label may hold NUL bytes): the text readers refuse it, so the writers must
-  // (found by fuzz_roundtrip: tests/fuzz/corpus/regressions/).
+  // (found by fuzz_roundtrip; its regression input is tests/fuzz/corpus/malformed/c3d_label_with_nul.c3d).
   label.file_labels[2] = label.labels[2] = std::string("LA\0HD", 5);
   for (FileFormat f : formats)
     if (f != FileFormat::kC3d) {

@@ -1,7 +1,8 @@
 // gapfill-make-malformed OUTDIR: writes the corpus of deliberately malformed files (issue 8) that tests/ replays:
 // truncations, flipped bytes, absurd counts, wrong text columns, non-UTF-8 labels, zero markers, one frame, all
-// samples missing. Every file starts from a small valid trial generated here and written by gapfill's own writers,
-// then is broken in one specific way, so each file tests one message. Deterministic: the same files every run.
+// samples missing, a label holding NUL. Every file starts from a small valid trial generated here and written by
+// gapfill's own writers, then is broken in one specific way, so each file tests one message. Deterministic: the
+// same files every run.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -133,6 +134,10 @@ int main(int argc, char** argv) {
       {"c3d_parameter_absurd_dims.c3d", [&] { return patched([&](Bytes& b) {
          // POINT:LABELS claims 255 x 255 characters, far more than the whole file.
          if (auto at = FindParameterData(b, "POINT", "LABELS")) b[at - 2] = b[at - 1] = 255; }); }},
+      {"c3d_label_with_nul.c3d", [&] { return patched([&](Bytes& b) {
+         // A C3D label may hold a NUL byte (it reads); the text writers must refuse it, since their readers
+         // would (fuzz_roundtrip found them writing it).
+         if (auto at = FindParameterData(b, "POINT", "LABELS")) b[at + 2] = 0; }); }},
       {"c3d_zero_markers.c3d", [&] { return patched([&](Bytes& b) {
          PutInt16(b, 2, 0);
          if (auto at = FindParameterData(b, "POINT", "USED")) PutInt16(b, at, 0); }); }},
