@@ -2,14 +2,14 @@
 // markers and gaps, fill without blocking the page, cancel, undo, validate, download a C3D that the native reader
 // re-reads with no fillable gap left, a corrupt file, a batch. Skips, saying why, when the site was built
 // without the engine or the core cannot read C3D yet.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { unzipSync } from 'fflate';
-import { root, site, sharedData, serve, launch, openPage, dropFiles, idle, shot, foreignRequests, engineBuilt } from './helpers.mjs';
+import { root, site, sharedData, openPage, dropFiles, idle, shot, foreignRequests, engineBuilt, siteAndBrowser } from './helpers.mjs';
 
 const gapfillCli = process.env.GAPFILL_CLI || path.join(root, 'build/native/bin/gapfill');
 
@@ -34,23 +34,14 @@ function trialFile() {
   return p ? { name: path.basename(p) === 'demo.c3d' ? 'demo-walker.c3d' : path.basename(p), path: p, bytes: fs.readFileSync(p) } : null;
 }
 
-let server, browser;
-before(async () => {
-  if (!built) return;
-  server = await serve();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const env = siteAndBrowser(built);
 
 // Opens the page, drops the trial and waits until it is shown. Returns null (and marks the test skipped) when
 // the core cannot read it yet.
 async function pageWithTrial(t) {
   const file = trialFile();
   if (!file) { t.skip('no C3D to drop: ../shared/data is absent and the demo trial is not built'); return null; }
-  const opened = await openPage(browser, `${server.url}index.html`);
+  const opened = await openPage(env.browser, `${env.server.url}index.html`);
   const { page } = opened;
   assert.equal(await page.evaluate(() => window.gapfill.state.engine), 'ready');
   await dropFiles(page, [file]);
@@ -65,7 +56,7 @@ async function pageWithTrial(t) {
 }
 
 test('the engine starts and offers its methods and options with their defaults', { skip: noEngine }, async () => {
-  const { page, context, errors } = await openPage(browser, `${server.url}index.html`);
+  const { page, context, errors } = await openPage(env.browser, `${env.server.url}index.html`);
   const ready = await page.evaluate(() => window.gapfill.state.ready);
   assert.ok(ready.methods.length >= 1);
   const methods = await page.$$eval('#method option', (o) => o.map((x) => x.value));
@@ -79,7 +70,7 @@ test('the engine starts and offers its methods and options with their defaults',
 });
 
 test('a corrupt file gets a clear message naming it, and the page keeps working', { skip: noEngine }, async () => {
-  const { page, context, errors } = await openPage(browser, `${server.url}index.html`);
+  const { page, context, errors } = await openPage(env.browser, `${env.server.url}index.html`);
   // A C3D header (parameter block 2, key 0x50) cut off after 300 bytes.
   const broken = Buffer.alloc(300, 0);
   broken[0] = 2; broken[1] = 0x50;
@@ -138,7 +129,7 @@ test('drop a C3D, see markers and gaps, fill without blocking the page, download
   const leftPage = res.left.map((g) => `${g.marker}:${g.first}-${g.last}`).sort();
   assert.deepEqual(leftNative, leftPage);
   for (const g of back.gaps) assert.ok(notFilled.some((r) => r.marker === g.marker_index && r.first <= g.first && g.last <= r.last && r.reason), `gap ${JSON.stringify(g)} left without a reason`);
-  assert.deepEqual(foreignRequests(requests, server.url), []);
+  assert.deepEqual(foreignRequests(requests, env.server.url), []);
   assert.deepEqual(errors, []);
   await context.close();
 });
@@ -202,7 +193,7 @@ test('validate on this trial gives the RMSE table per method', { skip: noEngine 
 test('several files: a list to pick from, a batch fill, and one zip of all results', { skip: noEngine }, async (t) => {
   const names = ['formats/c3dorg_s01_Eb015pi_intel_int.c3d', 'formats/c3dorg_s01_Eb015pr_intel_real.c3d'].map((n) => path.join(sharedData, n));
   if (!names.every((n) => fs.existsSync(n))) { t.skip('../shared/data is absent'); return; }
-  const { page, context, errors } = await openPage(browser, `${server.url}index.html`);
+  const { page, context, errors } = await openPage(env.browser, `${env.server.url}index.html`);
   await dropFiles(page, names.map((n) => ({ name: path.basename(n), bytes: fs.readFileSync(n) })));
   await idle(page);
   const first = await page.evaluate(() => window.gapfill.state.files.map((f) => f.status));
@@ -239,7 +230,7 @@ test('several files: a list to pick from, a batch fill, and one zip of all resul
 
 test('"Try a demo" loads the synthetic walker with gaps that the build made with gapfill-synth', { skip: noEngine }, async (t) => {
   if (!fs.existsSync(path.join(site, 'demo.c3d'))) { t.skip('the demo trial is not built (build/native/bin/gapfill-synth missing when tools/build-web ran)'); return; }
-  const { page, context, errors } = await openPage(browser, `${server.url}index.html`);
+  const { page, context, errors } = await openPage(env.browser, `${env.server.url}index.html`);
   await page.click('#demo-button');
   await page.waitForFunction(() => window.gapfill.state.files.length && window.gapfill.state.files[0].status !== 'not loaded', null, { timeout: 60000 });
   await idle(page);

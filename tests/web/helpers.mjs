@@ -1,6 +1,7 @@
 // Shared pieces of the browser tests: a static server for build/web (loopback only), headless Chromium through
 // playwright-core (/usr/bin/chromium; never a downloaded browser), and generated trials in the shape of the
 // worker's 'loaded' reply.
+import { before, after } from 'node:test';
 import http from 'node:http';
 import fs from 'node:fs';
 import path from 'node:path';
@@ -48,6 +49,24 @@ export async function launch(extraArgs = []) {
 }
 
 // A page that records console errors, page errors and every request.
+/**
+ * The static site (`serve()`) and one headless Chromium (`launch()`) for a test file, started before its tests
+ * when `enabled` and closed after them. The tests read `env.server` and `env.browser`.
+ */
+export function siteAndBrowser(enabled = true) {
+  const env = { server: null, browser: null };
+  before(async () => {
+    if (!enabled) return;
+    env.server = await serve();
+    env.browser = await launch();
+  });
+  after(async () => {
+    await env.browser?.close();
+    await env.server?.close();
+  });
+  return env;
+}
+
 export async function openPage(browser, url, { viewport = { width: 1440, height: 900 } } = {}) {
   const context = await browser.newContext({ viewport, acceptDownloads: true });
   const page = await context.newPage();

@@ -4,14 +4,14 @@
 // and how many), never through pixels; the screenshots (tests/web/screenshots/lesson-step*.png) are for people.
 // Skips, saying why, when the site was built without the engine, without the demo trial, or with an engine that
 // does not answer `explain` yet.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { root, site, serve, launch, openPage, dropFiles, idle, shot, foreignRequests, engineBuilt } from './helpers.mjs';
+import { root, site, openPage, dropFiles, idle, shot, foreignRequests, engineBuilt, siteAndBrowser } from './helpers.mjs';
 
 const gapfillCli = process.env.GAPFILL_CLI || path.join(root, 'build/native/bin/gapfill');
 const demoPath = path.join(site, 'demo.c3d');
@@ -19,16 +19,7 @@ const built = engineBuilt();
 const skipAll = !built ? 'build/web has no engine (build the wasm preset, then tools/build-web)'
   : !fs.existsSync(demoPath) ? 'the demo trial is not built (build/native/bin/gapfill-synth missing when tools/build-web ran)' : false;
 
-let server, browser;
-before(async () => {
-  if (skipAll) return;
-  server = await serve();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const env = siteAndBrowser(!skipAll);
 
 const lessonState = (page) => page.evaluate(() => window.gapfillLesson.state());
 
@@ -45,7 +36,7 @@ async function lessonReady(page, t, timeout = 240000) {
 
 // Opens a page that is not the main view (lesson.html) and records its errors and requests.
 async function openPlain(url) {
-  const context = await browser.newContext({ viewport: { width: 1440, height: 900 } });
+  const context = await env.browser.newContext({ viewport: { width: 1440, height: 900 } });
   const page = await context.newPage();
   const errors = [], requests = [];
   page.on('pageerror', (e) => errors.push(String(e)));
@@ -121,7 +112,7 @@ async function stepThrough(page, prefix) {
 }
 
 test('the guided lesson page starts on the demo trial with no file at hand and shows every element of all six steps', { skip: skipAll }, async (t) => {
-  const { page, context, errors, requests } = await openPlain(`${server.url}lesson.html`);
+  const { page, context, errors, requests } = await openPlain(`${env.server.url}lesson.html`);
   const st = await lessonReady(page, t);
   if (!st) { await context.close(); return; }
   assert.equal(st.mode, 'demo');
@@ -133,13 +124,13 @@ test('the guided lesson page starts on the demo trial with no file at hand and s
   assert.equal(st.errorText, `${r.errorMm.toFixed(2)} mm`);
   await page.click('.lesson-steps button[data-step="5"]');
   assert.match(await page.textContent('.lesson-facts'), new RegExp(`Error of the final estimate${st.errorText.replace('.', '\\.')}`));
-  assert.deepEqual(foreignRequests(requests, server.url), []);
+  assert.deepEqual(foreignRequests(requests, env.server.url), []);
   assert.deepEqual(errors, []);
   await context.close();
 });
 
 test('switching a principle off re-solves in the worker and shows exactly the estimate its explain reply gives', { skip: skipAll }, async (t) => {
-  const { page, context, errors } = await openPlain(`${server.url}lesson.html`);
+  const { page, context, errors } = await openPlain(`${env.server.url}lesson.html`);
   if (!(await lessonReady(page, t))) { await context.close(); return; }
   await page.click('.lesson-steps button[data-step="5"]');
   const base = await page.evaluate(() => window.gapfillLesson.reply());
@@ -179,7 +170,7 @@ test('switching a principle off re-solves in the worker and shows exactly the es
 });
 
 test('the error shown matches gapfill eval for that sample, and the RMSE shown matches the metrics request', { skip: skipAll }, async (t) => {
-  const { page, context } = await openPlain(`${server.url}lesson.html`);
+  const { page, context } = await openPlain(`${env.server.url}lesson.html`);
   const st = await lessonReady(page, t);
   if (!st) { await context.close(); return; }
   const measured = await page.evaluate(() => window.gapfillLesson.bridge.request({ type: 'metrics' }));
@@ -206,7 +197,7 @@ test('the error shown matches gapfill eval for that sample, and the RMSE shown m
 });
 
 test('"Explain this fill" in the main view explains the selected gap of a loaded trial, step by step, and closes back to it', { skip: skipAll }, async (t) => {
-  const { page, context, errors } = await openPage(browser, `${server.url}index.html`);
+  const { page, context, errors } = await openPage(env.browser, `${env.server.url}index.html`);
   await dropFiles(page, [{ name: 'walker.c3d', bytes: fs.readFileSync(demoPath) }]);
   await idle(page);
   const main = await page.evaluate(() => ({ gaps: window.gapfill.state.gaps, summary: window.gapfill.state.summary.name }));
@@ -245,7 +236,7 @@ test('"Explain this fill" in the main view explains the selected gap of a loaded
 test('the offline single file opened from file:// runs the lesson on its inlined demo trial with no request beyond the file', { skip: skipAll }, async (t) => {
   const offline = path.join(site, 'gapfill-offline.html');
   const url = pathToFileURL(offline).href;
-  const { page, context, errors, requests } = await openPage(browser, url);
+  const { page, context, errors, requests } = await openPage(env.browser, url);
   await page.click('#lesson-button');
   const st = await lessonReady(page, t);
   if (!st) { await context.close(); return; }

@@ -3,12 +3,12 @@
 // message, "Could not read NAME: <the CLI's message>", and the page keeps working; a file the CLI reads (in part)
 // loads with the same frames, markers and gaps as `gapfill info --json` reports, and every note of the partial
 // read is shown as a message, never a silent load. No page error, no console error, no worker restart.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
-import { root, serve, launch, openPage, dropFiles, idle, engineBuilt } from './helpers.mjs';
+import { root, openPage, dropFiles, idle, engineBuilt, siteAndBrowser } from './helpers.mjs';
 
 const corpus = path.join(root, 'tests/fuzz/corpus/malformed');
 const gapfillCli = process.env.GAPFILL_CLI || path.join(root, 'build/native/bin/gapfill');
@@ -27,16 +27,7 @@ function nativeInfo(file) {
   return JSON.parse(execFileSync(gapfillCli, ['info', '--json', file], { encoding: 'utf8' }));
 }
 
-let server, browser;
-before(async () => {
-  if (!built) return;
-  server = await serve();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const env = siteAndBrowser(built);
 
 test('EXPECTED.tsv pins every file of the corpus', () => {
   const files = fs.readdirSync(corpus).filter((f) => f !== 'EXPECTED.tsv').sort();
@@ -45,7 +36,7 @@ test('EXPECTED.tsv pins every file of the corpus', () => {
 });
 
 test('every malformed file gets its clear, specific message in the page, or loads as the CLI reads it', { skip: noEngine }, async (t) => {
-  const { page, context, errors, consoleErrors } = await openPage(browser, `${server.url}index.html`);
+  const { page, context, errors, consoleErrors } = await openPage(env.browser, `${env.server.url}index.html`);
   assert.equal(await page.evaluate(() => window.gapfill.state.engine), 'ready');
   for (const [i, e] of expected.entries()) {
     const bytes = fs.readFileSync(path.join(corpus, e.name));

@@ -1,24 +1,15 @@
 // The fill options panel, with the real engine: for every method, the options the page sends when nobody touched
 // the panel are exactly the engine's defaults, typed as its option table says (a checkbox read back as false,
 // or a number sent as text, would fill with other settings than the CLI's defaults without anyone noticing).
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { serve, launch, openPage, engineBuilt } from './helpers.mjs';
+import { openPage, engineBuilt, siteAndBrowser } from './helpers.mjs';
 
 const built = engineBuilt();
-let server, browser;
-before(async () => {
-  if (!built) return;
-  server = await serve();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const env = siteAndBrowser(built);
 
 test('untouched, the options panel sends every method exactly the engine\'s typed defaults', { skip: built ? false : 'build/web has no engine: run tools/build-web' }, async () => {
-  const { page, context, errors } = await openPage(browser, `${server.url}index.html`);
+  const { page, context, errors } = await openPage(env.browser, `${env.server.url}index.html`);
   assert.equal(await page.evaluate(() => window.gapfill.state.engine), 'ready');
   const ready = await page.evaluate(() => window.gapfill.state.ready);
   const applies = (o, method) => o.name !== 'method' && String(o.methods || 'all').split(/[,\s]+/).some((m) => m === 'all' || m === method);

@@ -1,26 +1,19 @@
 // The page's views, playback, keyboard, privacy and offline service worker, in headless Chromium, on trials
 // generated in the test and shown through the page's test hook (window.gapfill.showLoaded takes a 'loaded'
 // reply). These tests need no engine; tests/web/engine.test.mjs drives the real worker.
-import { test, before, after } from 'node:test';
+import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { site, serve, launch, openPage, showGenerated, shot, foreignRequests } from './helpers.mjs';
+import { site, serve, launch, openPage, showGenerated, shot, foreignRequests, siteAndBrowser } from './helpers.mjs';
 
-let server, browser;
-
-before(async () => {
+before(() => {
   assert.ok(fs.existsSync(path.join(site, 'index.html')), 'build/web/index.html is missing: run tools/build-web first');
-  server = await serve();
-  browser = await launch();
 });
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const env = siteAndBrowser();
 
 test('served page loads without errors, forbids connections beyond its origin and says files stay local', async () => {
-  const { page, context, errors } = await openPage(browser, `${server.url}index.html`);
+  const { page, context, errors } = await openPage(env.browser, `${env.server.url}index.html`);
   const csp = await page.getAttribute('meta[http-equiv="Content-Security-Policy"]', 'content');
   assert.match(csp, /default-src 'none'/);
   assert.match(csp, /connect-src 'self'(;|$)/);
@@ -31,7 +24,7 @@ test('served page loads without errors, forbids connections beyond its origin an
 });
 
 test('a loaded trial shows every marker as a row and every gap as a bar, with counts', async () => {
-  const { page, context, errors } = await openPage(browser, `${server.url}index.html`);
+  const { page, context, errors } = await openPage(env.browser, `${env.server.url}index.html`);
   const { gaps } = await showGenerated(page, { markers: 40, frames: 600, gapsPerMarker: 2 });
   const seen = await page.evaluate(() => {
     const g = window.gapfill;
@@ -49,7 +42,7 @@ test('a loaded trial shows every marker as a row and every gap as a bar, with co
 });
 
 test('clicking a gap bar selects its marker, jumps to its first frame and zooms the plot onto it', async () => {
-  const { page, context } = await openPage(browser, `${server.url}index.html`);
+  const { page, context } = await openPage(env.browser, `${env.server.url}index.html`);
   const { gaps } = await showGenerated(page, { markers: 30, frames: 800, gapsPerMarker: 1 });
   const gap = gaps[3];
   const xy = await page.evaluate((gp) => {
@@ -72,7 +65,7 @@ test('clicking a gap bar selects its marker, jumps to its first frame and zooms 
 });
 
 test('sorting the overview by gap count and by missing fraction puts the worst markers first', async () => {
-  const { page, context } = await openPage(browser, `${server.url}index.html`);
+  const { page, context } = await openPage(env.browser, `${env.server.url}index.html`);
   const { gaps } = await showGenerated(page, { markers: 12, frames: 400, gapsPerMarker: 1 });
   await page.selectOption('#gap-sort', 'missing');
   const order = await page.evaluate(() => window.gapfill.views.timeline.order);
@@ -88,7 +81,7 @@ test('sorting the overview by gap count and by missing fraction puts the worst m
 });
 
 test('keyboard: space plays and pauses, arrows step a frame (Shift: ten), Home and End jump to the ends', async () => {
-  const { page, context } = await openPage(browser, `${server.url}index.html`);
+  const { page, context } = await openPage(env.browser, `${env.server.url}index.html`);
   await showGenerated(page, { markers: 10, frames: 500 });
   const frame = () => page.evaluate(() => window.gapfill.state.frame);
   await page.click('#trial-summary');
@@ -123,7 +116,7 @@ test('keyboard: space plays and pauses, arrows step a frame (Shift: ten), Home a
 });
 
 test('the 3D view shows the markers measured at the current frame and hides the missing ones', async () => {
-  const { page, context, errors } = await openPage(browser, `${server.url}index.html`);
+  const { page, context, errors } = await openPage(env.browser, `${env.server.url}index.html`);
   const { gaps } = await showGenerated(page, { markers: 30, frames: 600, gapsPerMarker: 1 });
   assert.equal(await page.evaluate(() => window.gapfill.state.webgl), true, 'WebGL should work under SwiftShader');
   const g = gaps[2];
@@ -142,7 +135,7 @@ test('the 3D view shows the markers measured at the current frame and hides the 
 });
 
 test('the up axis is guessed from the data (Z up and Y up) and can be switched', async () => {
-  const { page, context } = await openPage(browser, `${server.url}index.html`);
+  const { page, context } = await openPage(env.browser, `${env.server.url}index.html`);
   await showGenerated(page, { markers: 20, frames: 300, up: 'z' });
   assert.equal(await page.evaluate(() => window.gapfill.state.upAxis), 'z');
   await showGenerated(page, { markers: 20, frames: 300, up: 'y' });
@@ -154,7 +147,7 @@ test('the up axis is guessed from the data (Z up and Y up) and can be switched',
 });
 
 test('200 markers × 10,000 frames are shown whole: every row, every gap, playback running', async () => {
-  const { page, context, errors } = await openPage(browser, `${server.url}index.html`);
+  const { page, context, errors } = await openPage(env.browser, `${env.server.url}index.html`);
   const { gaps } = await showGenerated(page, { markers: 200, frames: 10000, gapsPerMarker: 5 });
   const seen = await page.evaluate(() => ({ rows: window.gapfill.views.timeline.rows.length, runs: window.gapfill.views.timeline.rows.reduce((n, r) => n + r.missing.length, 0) }));
   assert.equal(seen.rows, 200);
@@ -170,7 +163,7 @@ test('200 markers × 10,000 frames are shown whole: every row, every gap, playba
 test('without WebGL the page says so in the message area and the other views keep working', async () => {
   const noGl = await launch(['--disable-webgl', '--disable-3d-apis']);
   try {
-    const { page, errors } = await openPage(noGl, `${server.url}index.html`);
+    const { page, errors } = await openPage(noGl, `${env.server.url}index.html`);
     assert.equal(await page.evaluate(() => window.gapfill.state.webgl), false);
     const texts = await page.evaluate(() => window.gapfill.state.messages.map((m) => m.text));
     assert.ok(texts.some((t) => /3D view is not available/.test(t)), texts.join(' | '));
@@ -189,7 +182,7 @@ test('without WebGL the page says so in the message area and the other views kee
 test('no request leaves the page\'s origin, and the policy blocks a fetch to another origin', async () => {
   const other = await serve();   // another origin on this machine (another port): must never be reached
   try {
-    const { page, context, requests } = await openPage(browser, `${server.url}index.html`);
+    const { page, context, requests } = await openPage(env.browser, `${env.server.url}index.html`);
     await showGenerated(page, { markers: 10, frames: 200 });
     const outcome = await page.evaluate(async (url) => {
       const violations = [];
@@ -202,7 +195,7 @@ test('no request leaves the page\'s origin, and the policy blocks a fetch to ano
     assert.equal(outcome.failed, true);
     assert.ok(outcome.violations.includes('connect-src'), JSON.stringify(outcome.violations));
     assert.deepEqual(other.hits, []);
-    assert.deepEqual(foreignRequests(requests, server.url), []);
+    assert.deepEqual(foreignRequests(requests, env.server.url), []);
     await context.close();
   } finally {
     await other.close();
@@ -211,7 +204,7 @@ test('no request leaves the page\'s origin, and the policy blocks a fetch to ano
 
 test('with the service worker installed, the site still opens after the server stops', async () => {
   const own = await serve();
-  const { page, context } = await openPage(browser, `${own.url}index.html`);
+  const { page, context } = await openPage(env.browser, `${own.url}index.html`);
   await page.waitForFunction(async () => { const r = await navigator.serviceWorker.ready; return !!r.active; }, null, { timeout: 20000 });
   await page.reload();
   await page.waitForFunction(() => navigator.serviceWorker.controller !== null, null, { timeout: 20000 });
@@ -225,7 +218,7 @@ test('with the service worker installed, the site still opens after the server s
 
 test('"Try a demo" says so when the demo trial was not built', async (t) => {
   if (fs.existsSync(path.join(site, 'demo.c3d'))) { t.skip('the demo is built: tests/web/engine.test.mjs loads it'); return; }
-  const { page, context } = await openPage(browser, `${server.url}index.html`);
+  const { page, context } = await openPage(env.browser, `${env.server.url}index.html`);
   await page.click('#demo-button');
   await page.waitForFunction(() => window.gapfill.state.messages.length > 0);
   const texts = await page.evaluate(() => window.gapfill.state.messages.map((m) => m.text));

@@ -3,13 +3,13 @@
 //    export, every digit) what the one-worker fill gives; cancel stops both workers;
 //  - a worker killed mid-fill (terminated behind the bridge's back, as the browser does to one out of memory; the
 //    bridge notices by itself) makes the page say so, keep the loaded trial as it was, and offer a Retry that fills.
-import { test, before, after } from 'node:test';
+import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { root, site, sharedData, serve, launch, openPage, dropFiles, idle, engineBuilt } from './helpers.mjs';
+import { root, site, sharedData, openPage, dropFiles, idle, engineBuilt, siteAndBrowser } from './helpers.mjs';
 
 const gapfillCli = process.env.GAPFILL_CLI || path.join(root, 'build/native/bin/gapfill');
 const built = engineBuilt();
@@ -34,21 +34,13 @@ function heavyTrial() {
   return fs.existsSync(demo) ? { name: 'demo-walker.c3d', bytes: fs.readFileSync(demo) } : null;
 }
 
-let server, browser, trial;
-before(async () => {
-  if (!built) return;
-  trial = heavyTrial();
-  server = await serve();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+let trial;
+before(() => { if (built) trial = heavyTrial(); });
+const env = siteAndBrowser(built);
 
 async function pageWithTrial(t) {
   if (!trial) { t.skip('no trial: ../shared/data (or the native CLI) and the demo trial are absent'); return null; }
-  const opened = await openPage(browser, `${server.url}index.html`);
+  const opened = await openPage(env.browser, `${env.server.url}index.html`);
   const { page } = opened;
   assert.equal(await page.evaluate(() => window.gapfill.state.engine), 'ready');
   await dropFiles(page, [trial]);
