@@ -79,6 +79,18 @@ function softwareWebGL() {
   }
 }
 
+// Keeps a renderer and its perspective camera the size of their container (a ResizeObserver, which also fires once
+// when observing starts), calling `resized` after each change, to schedule a render. The lesson's scene uses it too.
+export function followContainerSize(container, renderer, camera, resized) {
+  new ResizeObserver(() => {
+    const w = container.clientWidth || 1, h = container.clientHeight || 1;
+    renderer.setSize(w, h, false);
+    camera.aspect = w / h;
+    camera.updateProjectionMatrix();
+    resized();
+  }).observe(container);
+}
+
 export function createViewer(container, colours) {
   let renderer;
   try {
@@ -138,14 +150,7 @@ export function createViewer(container, colours) {
     stats.renders++;
   }
 
-  function resize() {
-    const w = container.clientWidth || 1, h = container.clientHeight || 1;
-    renderer.setSize(w, h, false);
-    camera.aspect = w / h;
-    camera.updateProjectionMatrix();
-    requestRender();
-  }
-  new ResizeObserver(resize).observe(container);
+  followContainerSize(container, renderer, camera, requestRender);
 
   function applyUpAxis() {
     dataGroup.rotation.set(upAxis === 'z' ? -Math.PI / 2 : 0, 0, 0);

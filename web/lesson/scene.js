@@ -8,7 +8,7 @@
 // what the browser tests read (not pixels).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { UNIT_TO_M } from '../viewer.js';
+import { UNIT_TO_M, followContainerSize } from '../viewer.js';
 
 const V = (p) => new THREE.Vector3(p[0], p[1], p[2]);
 
@@ -50,14 +50,7 @@ export function createLessonScene(container) {
     renderer.render(scene, camera);
     placeLabels();
   }
-  function resize() {
-    const w = container.clientWidth || 1, h = container.clientHeight || 1;
-    renderer.setSize(w, h, false);
-    camera.aspect = w / h;
-    camera.updateProjectionMatrix();
-    requestRender();
-  }
-  new ResizeObserver(resize).observe(container);
+  followContainerSize(container, renderer, camera, requestRender);
 
   const tmp = new THREE.Vector3();
   function placeLabels() {
