@@ -115,4 +115,44 @@ Metrics Evaluate(const Trial& truth, const Trial& filled, const KnockoutMask& ma
   return out;
 }
 
+VolumeCheck CheckAgainstVolume(const Trial& input, const Trial& output, double margin) {
+  if (input.frames != output.frames || input.markers() != output.markers())
+    throw Error(ErrorKind::kInvalidInput, "the two trials differ in frames or markers");
+  VolumeCheck out;
+  const double mm = MillimetresPerUnit(input.units), out_mm = MillimetresPerUnit(output.units);
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (std::size_t s = 0; s < input.state.size(); ++s) {
+    if (input.state[s] == SampleState::kMissing) continue;
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], input.xyz[3 * s + k] * mm);
+      hi[k] = std::max(hi[k], input.xyz[3 * s + k] * mm);
+    }
+  }
+  const bool has_box = lo[0] <= hi[0];
+  if (has_box)
+    out.diagonal_mm = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  const double allowed = margin * out.diagonal_mm;
+  for (std::size_t s = 0; s < input.state.size(); ++s) {
+    if (input.state[s] != SampleState::kMissing || output.state[s] == SampleState::kMissing) continue;
+    ++out.written;
+    const double* p = &output.xyz[3 * s];
+    if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) {
+      ++out.non_finite;
+      ++out.outside;
+      continue;
+    }
+    double beyond2 = 0.0;  // squared distance from the box
+    for (int k = 0; k < 3; ++k) {
+      const double v = p[k] * out_mm;
+      const double d = has_box ? std::max({0.0, lo[k] - v, v - hi[k]}) : 0.0;
+      beyond2 += d * d;
+    }
+    const double beyond = std::sqrt(beyond2);
+    out.worst_outside_mm = std::max(out.worst_outside_mm, beyond);
+    if (beyond > allowed) ++out.outside;
+  }
+  return out;
+}
+
 }  // namespace gapfill

@@ -33,7 +33,7 @@ TEST(AutoFill, ChoosesRigidOnARigidClusterAndReportsItsExpectedError) {
 }
 
 TEST(AutoFill, ChoosesSplineForALoneMarkerOnASmoothCurve) {
-  Trial t = testing::SmoothCurveTrial(400);
+  Trial t = testing::SmoothCurveBesideStillMarker(400);
   const Trial truth = t;
   testing::RemoveSamples(t, 0, 200, 229);
   const FillResult r = Fill(t, Auto());
@@ -55,7 +55,7 @@ TEST(AutoFill, TestsEdgeGapsAsEdgeGaps) {
 }
 
 TEST(AutoFill, SaysWhyWhenNoCandidateCanFillAGap) {
-  Trial t = testing::SmoothCurveTrial(200);
+  Trial t = testing::SmoothCurveBesideStillMarker(200);
   testing::RemoveSamples(t, 0, 190, 199);
   const FillResult r = Fill(t, Auto("linear,spline"));
   const GapReport& g = r.report.gaps[0];
@@ -74,10 +74,12 @@ TEST(AutoFill, LeavesGapsThatNoCandidateCanFillWhenEveryMarkerIsMissingTogether)
   EXPECT_EQ(r.report.samples_filled, 0u);
   // The knock-outs copy the five gaps together (they overlap in time), so no candidate fills them there either:
   // no score, the listed order, and the first candidate's failure is the one named.
+  // Nothing at all is measured in those frames, which Fill()'s guard names, whatever the candidates said.
   for (const auto& g : r.report.gaps) {
     EXPECT_TRUE(std::isnan(g.estimated_error_mm));
     EXPECT_EQ(g.reason,
-              "no candidate method could fill it (pca: pca needs other markers present while this one is missing)");
+              "no marker at all is measured in these frames, a drop-out longer than 0.1 s (dropout_interpolation_s): "
+              "nothing constrains an estimate there");
   }
 }
 

@@ -17,7 +17,7 @@ FillOptions Linear() {
 }
 
 TEST(Fill, LinearFillsMiddleGapsAndReportsEdgeGapsWithReason) {
-  Trial t = testing::SmoothCurveTrial(200);
+  Trial t = testing::SmoothCurveBesideStillMarker(200);
   const Trial truth = t;
   testing::RemoveSamples(t, 0, 0, 9);
   testing::RemoveSamples(t, 0, 100, 104);

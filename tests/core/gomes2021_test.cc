@@ -66,10 +66,11 @@ Trial RunMethodDirectly(const Trial& in, const FillOptions& options, ProgressFn 
   Trial out = in;
   const auto gaps = FindGaps(in);
   std::vector<std::string> reasons(gaps.size()), chosen(gaps.size()), notes;
+  std::vector<std::vector<LeftStretch>> stretches(gaps.size());
   std::vector<double> estimates(gaps.size());
   const Trial* calibration = nullptr;
   Progress progress(std::move(fn), 0.0);  // every update reaches fn
-  MethodContext ctx{options, calibration, gaps, reasons, chosen, estimates, notes, progress};
+  MethodContext ctx{options, calibration, gaps, reasons, stretches, chosen, estimates, notes, progress};
   FindMethod("gomes2021")->run(out, ctx);
   return out;
 }

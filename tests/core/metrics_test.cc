@@ -166,7 +166,8 @@ TEST(Evaluate, LinearFillOfTheWalkerGrowsWorseWithGapLength) {
     const KnockoutMask mask = Knockout(gapped, {length, 4, GapPlacement::kMiddle, 11});
     const Metrics m = Evaluate(truth, Fill(gapped, linear).trial, mask);
     EXPECT_EQ(m.samples, 2 * length * 4);
-    EXPECT_EQ(m.unfilled_samples, 0u);
+    // Fill()'s guard leaves the samples where the straight line leaves the body (139 of 1920 at 240 frames).
+    EXPECT_LT(m.unfilled_samples, m.samples / 10);
     EXPECT_GT(m.rmse_marker_mm, previous) << length;
     EXPECT_LT(m.rmse_marker_mm, 1000.0);
     previous = m.rmse_marker_mm;

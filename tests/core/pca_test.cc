@@ -1,8 +1,13 @@
 // pca: low-rank reconstruction from marker intercorrelations (Gløersen & Federolf 2016, strategy R2).
+#include <algorithm>
 #include <cmath>
+
+#include <Eigen/Dense>
 
 #include "comparator_checks.h"
 #include "gapfill/fill.h"
+#include "gapfill/gaps.h"
+#include "portable_random.h"
 #include "synthetic.h"
 #include "gtest/gtest.h"
 
@@ -60,10 +65,62 @@ TEST(PcaFill, NeedsTenCompleteFrames) {
 }
 
 TEST(PcaFill, NeedsOtherMarkersPresentWhileTheMarkerIsMissing) {
-  Trial t = testing::SmoothCurveTrial(100);
+  // The only other marker is measured while CURVE is missing (so these are no whole-body drop-out, which Fill()
+  // would interpolate), but it is distal and has a gap of its own, so pca leaves it out.
+  const Trial curve = testing::SmoothCurveTrial(100);
+  Trial t = MakeEmptyTrial({"CURVE", "FAR"}, curve.frames, curve.rate, curve.units);
+  for (std::size_t f = 0; f < t.frames; ++f)
+    for (int k = 0; k < 3; ++k) {
+      t.at(f, 0)[k] = curve.at(f, 0)[k];
+      t.at(f, 1)[k] = curve.at(f, 0)[k] + 3000.0;
+      t.state[t.sample(f, 0)] = t.state[t.sample(f, 1)] = SampleState::kMeasured;
+    }
   testing::RemoveSamples(t, 0, 20, 29);
+  testing::RemoveSamples(t, 1, 60, 62);
   const FillResult r = Fill(t, Pca());
   EXPECT_EQ(r.report.gaps[0].reason, "pca needs other markers present while this one is missing");
+}
+
+// An ill-conditioned case: one neighbour holds still against the others (its body-frame coordinates vary by 1e-7 mm)
+// on every training frame, the marker's own motion is correlated with that wobble, and the neighbour moves 40 mm
+// while the marker is missing. Normalising by that SD made every score of
+// the gap enormous and the fill exploded (10^14 mm and more); now that coordinate's SD is floored at ε and a
+// reconstruction outside what the training frames span is refused.
+TEST(PcaFill, StaysBoundedWhenANeighbourHeldStillInTrainingAndMovesInTheGap) {
+  Trial t = testing::LowRankTrial(300, 8, 3);
+  const std::size_t still = 7, target = 0;
+  testing::PortableRandom rng(3);
+  for (std::size_t f = 0; f < t.frames; ++f) {
+    Eigen::Vector3d others = Eigen::Vector3d::Zero();
+    for (std::size_t m = 1; m < still; ++m) others += Eigen::Map<const Eigen::Vector3d>(t.at(f, m));
+    others /= static_cast<double>(still - 1);
+    const double jump = f >= 120 && f <= 159 ? 40.0 : 0.0;
+    const Eigen::Vector3d wobble(1e-7 * rng.Uniform(-1.0, 1.0), 1e-7 * rng.Uniform(-1.0, 1.0), 1e-7 * rng.Uniform(-1.0, 1.0));
+    const Eigen::Vector3d p = others + Eigen::Vector3d(100.0 + jump, 50.0, 20.0) + wobble;
+    for (int k = 0; k < 3; ++k) {
+      t.at(f, still)[k] = p[k];
+      t.at(f, target)[k] += 1e6 * wobble[k];  // the marker follows the neighbour's 0.1 µm wobble, scaled to 0.1 mm
+    }
+  }
+  testing::RemoveSamples(t, target, 120, 159);
+  const Trial input = t;
+  std::vector<Gap> gaps = FindGaps(input);
+  std::vector<std::string> reasons(gaps.size()), chosen(gaps.size()), notes;
+  std::vector<std::vector<LeftStretch>> stretches(gaps.size());
+  std::vector<double> estimates(gaps.size());
+  Progress progress;
+  const FillOptions options = Pca();
+  MethodContext ctx{options, nullptr, gaps, reasons, stretches, chosen, estimates, notes, progress};
+  FindMethod("pca")->run(t, ctx);  // the method itself, without Fill()'s guard
+  double worst = 0.0, reach = 0.0;
+  for (std::size_t f = 0; f < input.frames; ++f)
+    for (std::size_t m = 0; m < input.markers(); ++m)
+      if (input.present(f, m)) reach = std::max(reach, Eigen::Map<const Eigen::Vector3d>(input.at(f, m)).norm());
+  for (std::size_t f = 120; f <= 159; ++f)
+    if (t.state_at(f, target) == SampleState::kFilled)
+      worst = std::max(worst, Eigen::Map<const Eigen::Vector3d>(t.at(f, target)).norm());
+  EXPECT_TRUE(std::isfinite(worst));
+  EXPECT_LT(worst, 2.0 * reach) << "the reconstruction left the trial's extent";
 }
 
 TEST(PcaFill, WorksInMetresAsInMillimetres) {

@@ -16,7 +16,7 @@ FillOptions Spline() {
 }
 
 TEST(SplineFill, FillsGapsOfASmoothCurveWithinHundredthsOfAMillimetre) {
-  Trial t = testing::SmoothCurveTrial(400);
+  Trial t = testing::SmoothCurveBesideStillMarker(400);
   const Trial truth = t;
   testing::RemoveSamples(t, 0, 50, 59);    // 0.1 s
   testing::RemoveSamples(t, 0, 200, 229);  // 0.3 s
@@ -31,13 +31,14 @@ TEST(SplineFill, FillsGapsOfASmoothCurveWithinHundredthsOfAMillimetre) {
 }
 
 TEST(SplineFill, ReproducesStraightLineMotionExactly) {
-  Trial t = MakeEmptyTrial({"LINE"}, 100, 100.0, Units::kMillimetres);
+  Trial t = MakeEmptyTrial({"LINE", "STILL"}, 100, 100.0, Units::kMillimetres);  // STILL: no whole-body drop-out
   for (std::size_t f = 0; f < t.frames; ++f) {
     double* p = t.at(f, 0);
     p[0] = 3.0 * f;
     p[1] = -2.0 * f + 10.0;
     p[2] = 1000.0;
-    t.state[f] = SampleState::kMeasured;
+    t.at(f, 1)[2] = 1000.0;
+    t.state[t.sample(f, 0)] = t.state[t.sample(f, 1)] = SampleState::kMeasured;
   }
   const Trial truth = t;
   testing::RemoveSamples(t, 0, 40, 64);
@@ -48,7 +49,7 @@ TEST(SplineFill, ReproducesStraightLineMotionExactly) {
 }
 
 TEST(SplineFill, LeavesStartAndEndGapsMissingWithReason) {
-  Trial t = testing::SmoothCurveTrial(200);
+  Trial t = testing::SmoothCurveBesideStillMarker(200);
   testing::RemoveSamples(t, 0, 0, 9);
   testing::RemoveSamples(t, 0, 190, 199);
   const FillResult r = Fill(t, Spline());
@@ -62,7 +63,7 @@ TEST(SplineFill, LeavesStartAndEndGapsMissingWithReason) {
 }
 
 TEST(SplineFill, NeedsTwoValidSamplesOnEachSide) {
-  Trial t = testing::SmoothCurveTrial(200);
+  Trial t = testing::SmoothCurveBesideStillMarker(200);
   testing::RemoveSamples(t, 0, 50, 59);
   testing::RemoveSamples(t, 0, 61, 75);  // frame 60 is the only valid sample between the gaps
   const FillResult r = Fill(t, Spline());

@@ -8,7 +8,9 @@
 
 namespace gapfill::testing {
 
-std::vector<std::string> CorpusC3dFiles() {
+namespace {
+
+std::vector<std::string> FilesEndingIn(const std::vector<std::string>& extensions) {
   std::vector<std::string> files;
   const auto dir = SharedDataDir();
   if (!dir) return files;
@@ -18,11 +20,17 @@ std::vector<std::string> CorpusC3dFiles() {
     for (const auto& e : std::filesystem::directory_iterator(folder)) {
       std::string ext = e.path().extension().string();
       for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      if (ext == ".c3d") files.push_back(e.path().string());
+      if (std::find(extensions.begin(), extensions.end(), ext) != extensions.end()) files.push_back(e.path().string());
     }
   }
   std::sort(files.begin(), files.end());
   return files;
 }
+
+}  // namespace
+
+std::vector<std::string> CorpusC3dFiles() { return FilesEndingIn({".c3d"}); }
+
+std::vector<std::string> CorpusRecordings() { return FilesEndingIn({".c3d", ".csv", ".tsv", ".trc"}); }
 
 }  // namespace gapfill::testing

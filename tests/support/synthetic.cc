@@ -32,6 +32,19 @@ Trial RigidClusterTrial(std::size_t frames, std::size_t markers, double rate, st
   return t;
 }
 
+Trial SmoothCurveBesideStillMarker(std::size_t frames, double rate) {
+  const Trial curve = SmoothCurveTrial(frames, rate);
+  Trial t = MakeEmptyTrial({"CURVE", "STILL"}, frames, rate, Units::kMillimetres);
+  for (std::size_t f = 0; f < frames; ++f) {
+    for (int k = 0; k < 3; ++k) t.at(f, 0)[k] = curve.at(f, 0)[k];
+    t.at(f, 1)[0] = 2000.0;
+    t.at(f, 1)[1] = 0.0;
+    t.at(f, 1)[2] = 900.0;
+    t.state[t.sample(f, 0)] = t.state[t.sample(f, 1)] = SampleState::kMeasured;
+  }
+  return t;
+}
+
 Trial SmoothCurveTrial(std::size_t frames, double rate) {
   Trial t = MakeEmptyTrial({"CURVE"}, frames, rate, Units::kMillimetres);
   for (std::size_t f = 0; f < frames; ++f) {

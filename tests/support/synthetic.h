@@ -15,6 +15,11 @@ Trial RigidClusterTrial(std::size_t frames, std::size_t markers, double rate = 1
 // One marker on a smooth curve (sums of sines), every sample measured.
 Trial SmoothCurveTrial(std::size_t frames, double rate = 100.0);
 
+// The same curve (marker 0, "CURVE") beside a second marker ("STILL", 2 m away, standing still) that is always
+// measured, so that a gap of the curve is no whole-body drop-out: what a test of an interpolating method on a
+// lone moving marker needs (Fill() fills frames where nothing at all is measured only across brief drop-outs).
+Trial SmoothCurveBesideStillMarker(std::size_t frames, double rate = 100.0);
+
 // Marks frames [first, last] of `marker` missing (coordinates set to 0).
 void RemoveSamples(Trial& trial, std::size_t marker, std::size_t first, std::size_t last);
 

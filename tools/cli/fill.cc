@@ -22,7 +22,11 @@ std::string ReportJson(const std::string& input, const Trial& t, const FillRepor
       << ", \"last\": " << g.gap.last << ", \"method\": " << JsonString(g.method)
       << ", \"status\": " << JsonString(std::string(GapStatusName(g.status)))
       << ", \"filled_samples\": " << g.filled_samples << ", \"reason\": " << JsonString(g.reason)
-      << ", \"estimated_error_mm\": " << JsonNumber(g.estimated_error_mm) << "}";
+      << ", \"estimated_error_mm\": " << JsonNumber(g.estimated_error_mm) << ", \"left\": [";
+    for (std::size_t k = 0; k < g.left.size(); ++k)
+      o << (k ? ", " : "") << "{\"first\": " << g.left[k].first << ", \"last\": " << g.left[k].last
+        << ", \"reason\": " << JsonString(g.left[k].reason) << "}";
+    o << "]}";
   }
   o << (r.gaps.empty() ? "]\n}\n" : "\n  ]\n}\n");
   return o.str();
@@ -68,18 +72,29 @@ int FillCommand(const std::vector<std::string>& argv) {
 
   const FillReport& r = result.report;
   std::size_t filled = 0, partly = 0, not_filled = 0;
-  std::map<std::string, std::size_t> reasons;
+  struct Left {
+    std::size_t samples = 0, gaps = 0;
+  };
+  std::map<std::string, Left> left;  // per reason: the samples left for it and the gaps they are in
   for (const auto& g : r.gaps) {
     filled += g.status == GapStatus::kFilled;
     partly += g.status == GapStatus::kPartlyFilled;
     not_filled += g.status == GapStatus::kNotFilled;
-    if (g.status != GapStatus::kFilled) ++reasons[g.reason];
+    std::map<std::string, std::size_t> in_gap;
+    for (const LeftStretch& s : g.left) in_gap[s.reason] += s.last - s.first + 1;
+    for (const auto& [reason, samples] : in_gap) {
+      left[reason].samples += samples;
+      ++left[reason].gaps;
+    }
   }
   std::printf("%s -> %s (%s)\n", args.positional[0].c_str(), output.c_str(), r.method.c_str());
   std::printf("  gaps:      %zu found, %zu filled, %zu partly filled, %zu not filled\n", r.gaps.size(), filled,
               partly, not_filled);
-  std::printf("  samples:   %zu of %zu missing samples filled\n", r.samples_filled, r.samples_missing);
-  for (const auto& [reason, count] : reasons) std::printf("  not filled: %zu gap%s: %s\n", count, count == 1 ? "" : "s", reason.c_str());
+  std::printf("  samples:   %zu of %zu missing samples filled, %zu left\n", r.samples_filled, r.samples_missing,
+              r.samples_missing - r.samples_filled);
+  for (const auto& [reason, l] : left)
+    std::printf("  left:      %zu sample%s in %zu gap%s: %s\n", l.samples, l.samples == 1 ? "" : "s", l.gaps,
+                l.gaps == 1 ? "" : "s", reason.c_str());
   for (const auto& n : r.notes) std::printf("  note:      %s\n", n.c_str());
   std::printf("  time:      %.3f s\n", r.seconds);
   return kOk;

@@ -27,12 +27,25 @@ struct FillOptions {
   double measurement_error_mm = 0.5;        // ε, Eq. 4
   bool bidirectional = true;                // §3.3/§4.3: fill each gap forward and backward and fuse
   double fusion_steepness = 10.0;           // slope of the sigmoid weight across a gap (in units of gap length)
+  // The information rule: a pass estimates a missing sample only in a frame where a marker of A_i is measured, or
+  // within this many seconds of the marker's own last measured sample in the pass direction (pure extrapolation
+  // by the filter and the joint problem beyond it is not written). docs/algorithm.md, "What the data support".
+  double extrapolation_horizon_s = 0.5;
 
   // --- comparators -------------------------------------------------------------------------------------------
   int max_gap_frames = 0;                   // gaps longer than this stay missing (0: no limit), as in Nexus
   int rigid_donors = 3;                     // rigid: how many donor markers (at least 3)
   double pca_variance = 0.99;               // pca: share of the summed singular values the kept components
                                             // reach (Gløersen & Federolf 2016's MinCumSV)
+
+  // --- every method: what the data support (Fill()'s guard; docs/algorithm.md, "What the data support") --------
+  // In a frame where no marker at all is measured nothing constrains a fill; such frames are filled only inside a
+  // whole-body drop-out of at most this many seconds with the marker's own samples on both sides, by cubic
+  // interpolation between them (as Nexus and QTM bound their interpolating fills), never by extrapolation.
+  double dropout_interpolation_s = 0.1;
+  // A filled sample must not move faster than this factor times the fastest the marker moved between two
+  // measured samples of the trial (between the sample and the nearest kept sample before or after it).
+  double plausibility_speed_factor = 2.0;
 
   // --- auto --------------------------------------------------------------------------------------------------
   std::string auto_methods = "rigid,gomes2021_rigid,pca";  // candidates, comma-separated (docs/results.md: why)
@@ -62,12 +75,19 @@ std::vector<std::string> ValidateOptions(const FillOptions& options);
 enum class GapStatus { kFilled, kPartlyFilled, kNotFilled };
 std::string_view GapStatusName(GapStatus status);  // "filled", "partly filled", "not filled"
 
+// A run of frames of a gap left missing, and why (one reason for the whole run).
+struct LeftStretch {
+  std::size_t first = 0, last = 0;  // frame indices, inclusive, as Gap
+  std::string reason;
+};
+
 struct GapReport {
   Gap gap;
   std::string method;               // the method that filled it ("auto" reports the one it chose)
   GapStatus status = GapStatus::kNotFilled;
   std::size_t filled_samples = 0;
-  std::string reason;               // why it is not (fully) filled; empty when filled
+  std::string reason;               // why it is not (fully) filled, every stretch left named; empty when filled
+  std::vector<LeftStretch> left;    // the stretches left missing, in frame order; empty when filled
   double estimated_error_mm = std::numeric_limits<double>::quiet_NaN();  // auto: expected RMSE; NaN otherwise
 };
 
@@ -111,12 +131,14 @@ class Progress {
 
 // What a registered method receives. It writes coordinates into `trial` for the missing samples it fills and sets
 // their state to kFilled; it must not touch measured samples (Fill() checks). For a gap it leaves (partly)
-// missing it may say why in `reasons` (index = index into `gaps`).
+// missing it may say why in `reasons` (index = index into `gaps`), and for stretches of it in `stretches`
+// (same index; a frame of no stretch takes the gap's reason).
 struct MethodContext {
   const FillOptions& options;
   const Trial* calibration;             // a separate gap-free trial with the same labels, or nullptr
   const std::vector<Gap>& gaps;         // FindGaps(trial) before the method ran
   std::vector<std::string>& reasons;    // same size as gaps, initially empty
+  std::vector<std::vector<LeftStretch>>& stretches;  // same size as gaps, initially empty
   std::vector<std::string>& chosen;     // same size as gaps; a method that picks per gap (auto) names its choice
   std::vector<double>& estimated_error_mm;  // same size as gaps; NaN unless the method estimates errors
   std::vector<std::string>& notes;
@@ -138,8 +160,12 @@ const MethodInfo* FindMethod(std::string_view name);
 
 // Fills every gap of `trial` it can with options.method. Throws Error(kInvalidOptions) when ValidateOptions fails
 // or the calibration trial's labels differ. Guarantees, whatever the method does: measured samples come out
-// bit-identical, no NaN or infinity is written (such an estimate is left missing, with a reason), the report
-// has one entry per input gap, and the same input gives the same output bits.
+// bit-identical, no NaN or infinity is written (such an estimate is left missing, with a reason), nothing
+// implausible is written (the guard of docs/algorithm.md, "What the data support": frames where no marker is
+// measured only by a brief interpolation; no sample outside the measured volume by more than 10 % of its
+// diagonal, away from the marker's steadiest partners beyond their observed distances, or faster than the
+// marker ever moved times plausibility_speed_factor), the report has one entry per input gap that says which
+// frames were left and why, and the same input gives the same output bits.
 FillResult Fill(const Trial& trial, const FillOptions& options, const ProgressFn& progress = {},
                 const Trial* calibration = nullptr);
 

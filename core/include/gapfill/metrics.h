@@ -39,4 +39,17 @@ struct Metrics {
 // markers or labels, when the mask removes no sample, or when it removes a sample the truth does not have.
 Metrics Evaluate(const Trial& truth, const Trial& filled, const KnockoutMask& mask);
 
+// Where the samples a fill wrote lie against the volume the trial measured: the samples missing in `input` and
+// present in `output` (a file written and read back has its filled samples as measured), against the box of every
+// present sample of `input`. What the guard of Fill() promises and the tests and benchmarks check.
+struct VolumeCheck {
+  std::size_t written = 0;      // samples missing in input and present in output
+  std::size_t outside = 0;      // of those, outside the box by more than margin × its diagonal, or non-finite
+  std::size_t non_finite = 0;
+  double diagonal_mm = 0.0;     // of the box of input's present samples (0 when it has none)
+  double worst_outside_mm = 0.0;  // the farthest a written sample lies outside the box (0 when none is)
+};
+// Throws Error(kInvalidInput) when the two trials differ in frames or markers.
+VolumeCheck CheckAgainstVolume(const Trial& input, const Trial& output, double margin = 0.1);
+
 }  // namespace gapfill

@@ -79,8 +79,9 @@ Trial Crop(const Trial& trial, std::size_t first, std::size_t last) {
 bool RunCandidate(const Candidate& c, Trial& trial, const std::vector<Gap>& gaps, const Trial* calibration,
                   Progress& progress, std::vector<std::string>* reasons_out = nullptr) {
   std::vector<std::string> reasons(gaps.size()), chosen(gaps.size()), notes;
+  std::vector<std::vector<LeftStretch>> stretches(gaps.size());
   std::vector<double> estimates(gaps.size(), std::numeric_limits<double>::quiet_NaN());
-  MethodContext ctx{c.options, calibration, gaps, reasons, chosen, estimates, notes, progress};
+  MethodContext ctx{c.options, calibration, gaps, reasons, stretches, chosen, estimates, notes, progress};
   c.method->run(trial, ctx);
   if (reasons_out) *reasons_out = std::move(reasons);
   return !progress.cancelled();

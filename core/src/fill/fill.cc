@@ -1,5 +1,6 @@
 // Fill(): the one entry point. It owns the guarantees every method gets for free: validation, measured samples
-// bit-identical, nothing non-finite written, one report entry per gap, cancellation leaves the input unchanged.
+// bit-identical, nothing non-finite or implausible written (plausibility.h), one report entry per gap saying which
+// frames were left and why, cancellation leaves the input unchanged.
 #include "gapfill/fill.h"
 
 #include <chrono>
@@ -8,6 +9,7 @@
 
 #include "gapfill/error.h"
 #include "guarded_fill.h"
+#include "plausibility.h"
 
 namespace gapfill {
 namespace {
@@ -83,9 +85,10 @@ FillResult GuardedFill(const Trial& input, const FillOptions& options, const Pro
   for (const auto& g : gaps) report.samples_missing += g.length();
 
   std::vector<std::string> reasons(gaps.size()), chosen(gaps.size());
+  std::vector<std::vector<LeftStretch>> stretches(gaps.size());
   std::vector<double> estimates(gaps.size(), std::numeric_limits<double>::quiet_NaN());
   Progress progress(progress_fn);
-  MethodContext context{options, calibration, gaps, reasons, chosen, estimates, report.notes, progress};
+  MethodContext context{options, calibration, gaps, reasons, stretches, chosen, estimates, report.notes, progress};
   if (!gaps.empty()) run(out, context);
   if (progress.cancelled()) {
     result.trial = input;
@@ -97,7 +100,7 @@ FillResult GuardedFill(const Trial& input, const FillOptions& options, const Pro
   }
 
   // The guarantees. A method that changed a measured sample has a bug; the sample is restored all the same.
-  const std::size_t n = input.markers();
+  std::vector<LeftCode> codes(input.state.size(), LeftCode::kNone);
   for (std::size_t s = 0; s < input.state.size(); ++s) {
     double* p = &out.xyz[s * 3];
     if (input.state[s] != SampleState::kMissing) {
@@ -110,24 +113,24 @@ FillResult GuardedFill(const Trial& input, const FillOptions& options, const Pro
     if (out.state[s] == SampleState::kMeasured) out.state[s] = SampleState::kFilled;
     if (out.state[s] == SampleState::kFilled && !(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) {
       out.state[s] = SampleState::kMissing;
-      const std::size_t f = s / n, m = s % n;
-      for (std::size_t i = 0; i < gaps.size(); ++i)
-        if (gaps[i].marker == m && gaps[i].first <= f && f <= gaps[i].last && reasons[i].empty())
-          reasons[i] = "the estimate was not finite";
+      codes[s] = LeftCode::kNonFinite;
     }
     if (out.state[s] == SampleState::kMissing) p[0] = p[1] = p[2] = 0.0;
   }
+  KeepPlausible(input, options, out, codes);
+  std::vector<std::string> long_gap(gaps.size());
   if (options.max_gap_frames > 0) {
     for (std::size_t i = 0; i < gaps.size(); ++i) {
       const Gap& g = gaps[i];
       if (g.length() <= static_cast<std::size_t>(options.max_gap_frames)) continue;
       for (std::size_t f = g.first; f <= g.last; ++f) {
         out.state[out.sample(f, g.marker)] = SampleState::kMissing;
+        codes[out.sample(f, g.marker)] = LeftCode::kMaxGapFrames;
         double* p = out.at(f, g.marker);
         p[0] = p[1] = p[2] = 0.0;
       }
-      reasons[i] = "longer than max_gap_frames (" + std::to_string(g.length()) + " > " +
-                   std::to_string(options.max_gap_frames) + " frames)";
+      long_gap[i] = "longer than max_gap_frames (" + std::to_string(g.length()) + " > " +
+                    std::to_string(options.max_gap_frames) + " frames)";
     }
   }
 
@@ -137,15 +140,37 @@ FillResult GuardedFill(const Trial& input, const FillOptions& options, const Pro
     r.gap = g;
     r.method = chosen[i].empty() ? options.method : chosen[i];
     r.estimated_error_mm = estimates[i];
-    for (std::size_t f = g.first; f <= g.last; ++f)
-      if (out.state_at(f, g.marker) == SampleState::kFilled) ++r.filled_samples;
+    // Why each frame left is left: the guard's code, else the method's stretch, else the method's reason.
+    auto why = [&](std::size_t f) -> std::string {
+      const LeftCode code = codes[out.sample(f, g.marker)];
+      if (code == LeftCode::kMaxGapFrames) return long_gap[i];
+      if (code != LeftCode::kNone && code != LeftCode::kMethod) return LeftCodeText(code, options);
+      for (const LeftStretch& s : stretches[i])
+        if (s.first <= f && f <= s.last && !s.reason.empty()) return s.reason;
+      if (!reasons[i].empty()) return reasons[i];
+      if (g.length() == input.frames) return "the marker has no valid sample at all";
+      return "the method could not estimate it";
+    };
+    for (std::size_t f = g.first; f <= g.last; ++f) {
+      if (out.state_at(f, g.marker) == SampleState::kFilled) {
+        ++r.filled_samples;
+        continue;
+      }
+      std::string reason = why(f);
+      if (!r.left.empty() && r.left.back().last + 1 == f && r.left.back().reason == reason)
+        r.left.back().last = f;
+      else
+        r.left.push_back({f, f, std::move(reason)});
+    }
     r.status = r.filled_samples == g.length() ? GapStatus::kFilled
                : r.filled_samples == 0        ? GapStatus::kNotFilled
                                               : GapStatus::kPartlyFilled;
-    if (r.status != GapStatus::kFilled) {
-      r.reason = reasons[i];
-      if (r.reason.empty() && g.length() == input.frames) r.reason = "the marker has no valid sample at all";
-      if (r.reason.empty()) r.reason = "the method could not estimate it";
+    if (r.status == GapStatus::kNotFilled && r.left.size() == 1) {
+      r.reason = r.left.front().reason;
+    } else {
+      for (const LeftStretch& s : r.left)
+        r.reason += (r.reason.empty() ? "" : "; ") + std::string("frames ") + std::to_string(s.first) +
+                    (s.last > s.first ? "-" + std::to_string(s.last) : "") + ": " + s.reason;
     }
     report.samples_filled += r.filled_samples;
     report.gaps.push_back(std::move(r));

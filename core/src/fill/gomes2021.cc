@@ -2,6 +2,8 @@
 // (§3.1.1), a forward and a backward pass (§3.2, §3.3), and the sigmoid fusion of the two across each gap (§4.3).
 // docs/algorithm.md puts each equation beside the function that computes it, with every interpretation made.
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 #include "gomes2021.h"
 
@@ -44,6 +46,7 @@ Plan PlanPasses(const Trial& trial, const FillOptions& o, const std::vector<Gap>
   plan.pass.dt = plan.ukf.dt;
   plan.pass.measurement_error = plan.ukf.measurement_error;
   plan.pass.rigid_principle = o.method == "gomes2021_rigid";  // its fourth principle; all else is gomes2021's
+  plan.pass.horizon_frames = static_cast<std::size_t>(std::floor(o.extrapolation_horizon_s * trial.rate + 1e-9));
   return plan;
 }
 
@@ -110,8 +113,24 @@ void FillByPasses(Trial& trial, MethodContext& ctx) {
     pass = PassResult{};
   }
   const PassLookup f = LookupOf(fwd_samples, fwd_xyz), b = LookupOf(bwd_samples, bwd_xyz);
-  FuseLookups(trial, plan, ctx.gaps, plan.need_forward ? &f : nullptr, plan.need_backward ? &b : nullptr,
-              ctx.options.fusion_steepness, ctx.progress);
+  if (FuseLookups(trial, plan, ctx.gaps, plan.need_forward ? &f : nullptr, plan.need_backward ? &b : nullptr,
+                  ctx.options.fusion_steepness, ctx.progress))
+    SayWhyLeft(trial, ctx);
+}
+
+void SayWhyLeft(const Trial& trial, MethodContext& ctx) {
+  char horizon[32];
+  std::snprintf(horizon, sizeof horizon, "%g", ctx.options.extrapolation_horizon_s);
+  for (std::size_t gi = 0; gi < ctx.gaps.size(); ++gi) {
+    const Gap& g = ctx.gaps[gi];
+    if (!ctx.reasons[gi].empty() || g.length() == trial.frames) continue;
+    bool left = false;
+    for (std::size_t f = g.first; f <= g.last && !left; ++f)
+      left = trial.state_at(f, g.marker) != SampleState::kFilled;
+    if (left)
+      ctx.reasons[gi] = std::string("no auxiliary marker of it was measured there and its own samples are more than ") +
+                        horizon + " s away (extrapolation_horizon_s): the data do not support an estimate";
+  }
 }
 
 }  // namespace gomes

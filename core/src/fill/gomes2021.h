@@ -81,6 +81,11 @@ PassLookup LookupOf(const std::vector<Index>& samples, const std::vector<double>
   };
 }
 
+// After the fusion: each gap the passes left (partly) missing gets its reason in ctx.reasons. Where frames
+// hold no measured marker at all, Fill()'s guard says so itself; elsewhere the passes stopped by the information
+// rule (PassSettings::horizon_frames) or never started (no measured sample of the marker on either side).
+void SayWhyLeft(const Trial& trial, MethodContext& ctx);
+
 // The whole method, plan → passes → fusion, written into `trial` for ctx.gaps: the fill of `gomes2021`, and of
 // `gomes2021_rigid` (MakePlan turns its fourth principle on by the method's name).
 void FillByPasses(Trial& trial, MethodContext& ctx);

@@ -73,12 +73,23 @@ const std::vector<Field>& Fields() {
         &FillOptions::bidirectional);
     add("fusion_steepness", "gomes2021", "slope of the sigmoid fusion weight across a gap (per gap length)",
         &FillOptions::fusion_steepness);
+    add("extrapolation_horizon_s", "gomes2021",
+        "information rule: where no auxiliary marker is measured, a pass estimates at most this many seconds past "
+        "the marker's own last measured sample",
+        &FillOptions::extrapolation_horizon_s);
     add("max_gap_frames", "all", "gaps longer than this many frames are left missing (0: no limit)",
         &FillOptions::max_gap_frames);
     add("rigid_donors", "rigid", "number of donor markers fitted rigidly (at least 3)", &FillOptions::rigid_donors);
     add("pca_variance", "pca",
         "the kept principal components' share of the summed singular values (Gløersen & Federolf's MinCumSV)",
         &FillOptions::pca_variance);
+    add("dropout_interpolation_s", "all",
+        "frames where no marker is measured are filled only inside drop-outs this short (s), by interpolating the "
+        "marker's own samples on both sides",
+        &FillOptions::dropout_interpolation_s);
+    add("plausibility_speed_factor", "all",
+        "a filled sample may move at most this factor times the marker's fastest measured speed",
+        &FillOptions::plausibility_speed_factor);
     add("auto_methods", "auto", "candidate methods auto chooses from, comma-separated", &FillOptions::auto_methods);
     add("auto_trials", "auto", "knock-out trials per gap shape to estimate each candidate's error",
         &FillOptions::auto_trials);
@@ -161,6 +172,12 @@ std::vector<std::string> ValidateOptions(const FillOptions& o) {
   rule(o.ukf_kappa >= 0, "ukf_kappa", num(o.ukf_kappa), "must be at least 0");
   rule(o.measurement_error_mm > 0, "measurement_error_mm", num(o.measurement_error_mm), "must be greater than 0");
   rule(o.fusion_steepness > 0, "fusion_steepness", num(o.fusion_steepness), "must be greater than 0");
+  rule(o.extrapolation_horizon_s >= 0, "extrapolation_horizon_s", num(o.extrapolation_horizon_s),
+       "must be at least 0");
+  rule(o.dropout_interpolation_s >= 0, "dropout_interpolation_s", num(o.dropout_interpolation_s),
+       "must be at least 0");
+  rule(o.plausibility_speed_factor >= 1, "plausibility_speed_factor", num(o.plausibility_speed_factor),
+       "must be at least 1");
   rule(o.max_gap_frames >= 0, "max_gap_frames", std::to_string(o.max_gap_frames), "must be at least 0");
   rule(o.rigid_donors >= 3, "rigid_donors", std::to_string(o.rigid_donors), "must be at least 3");
   rule(o.pca_variance > 0 && o.pca_variance <= 1, "pca_variance", num(o.pca_variance), "must be in (0, 1]");

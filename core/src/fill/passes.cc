@@ -178,6 +178,8 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
   result.counters = {};
   std::vector<std::uint8_t> present(frames * n);
   for (std::size_t s = 0; s < frames * n; ++s) present[s] = trial.state[s] != SampleState::kMissing;
+  std::vector<std::uint8_t> any_measured(frames, 0);  // does frame f hold a measured sample of any marker?
+  for (std::size_t s = 0; s < frames * n; ++s) any_measured[s / n] |= present[s];
   // The markers this pass estimates (settings.part, or every marker with a missing sample): only they need a
   // filter, pair statistics and problems; a marker never missing is only ever read where it was measured.
   std::vector<std::uint8_t> active(n, 0);
@@ -212,8 +214,18 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
   FrameProblem problem, distance_only;
   Eigen::VectorXd x, start;
   std::vector<double> scratch;
-  // gomes2021_rigid: each marker's last measured frame so far in the pass (the fourth principle's reference).
+  // Each marker's last measured frame so far in the pass: the information rule's horizon counts from it, and it is
+  // the reference of gomes2021_rigid's fourth principle.
   std::vector<std::size_t> last_measured(n, kNoFrame);
+  // The information rule (PassSettings::horizon_frames): may the pass estimate missing marker m at frame f?
+  auto supported = [&](std::size_t m, std::size_t f) {
+    if (!any_measured[f]) return false;
+    for (std::size_t j : aux[m])
+      if (trial.state[f * n + j] != SampleState::kMissing) return true;
+    if (last_measured[m] == kNoFrame) return false;
+    const std::size_t since = f > last_measured[m] ? f - last_measured[m] : last_measured[m] - f;
+    return since <= settings.horizon_frames;
+  };
   Eigen::MatrixX3d rigid_from, rigid_to;
   const Eigen::Matrix3d& transition = gain.Transition();
 
@@ -232,7 +244,14 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
     bool any_missing = false;
     for (std::size_t m = 0; m < n; ++m) at[m] = present[f * n + m] ? MarkerAt::kKnown : MarkerAt::kUnavailable;
     for (std::size_t m : estimated_markers) {
-      if (!present[f * n + m] && filters[m].started()) at[m] = MarkerAt::kToEstimate;
+      if (!present[f * n + m] && filters[m].started()) {
+        if (supported(m, f)) {
+          at[m] = MarkerAt::kToEstimate;
+        } else {  // nothing here supports an estimate: the marker drops out until its next measured sample
+          filters[m] = MarkerFilter();
+          has_velocity[m] = 0;
+        }
+      }
       if (at[m] != MarkerAt::kUnavailable) prediction[m] = filters[m].Predict(transition);
       any_missing = any_missing || at[m] == MarkerAt::kToEstimate;
       solved[m] = 0;
@@ -384,9 +403,8 @@ bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& au
     }
 
     variance.swap(variance_now);
-    if (settings.rigid_principle)
-      for (std::size_t m : estimated_markers)
-        if (trial.state[f * n + m] != SampleState::kMissing) last_measured[m] = f;
+    for (std::size_t m : estimated_markers)
+      if (trial.state[f * n + m] != SampleState::kMissing) last_measured[m] = f;
 
     // 4. Every present marker's filter is updated with position, velocity and acceleration (finite differences in
     // the pass direction; 0 where the previous samples are missing), measured or estimated (§3.1.2).

@@ -31,6 +31,12 @@ struct PassSettings {
                                     // displacements below it give no velocity ratio (§3.2.2)
   // gomes2021_rigid's fourth principle (a RigidTerm per estimated marker, docs/algorithm.md): off for gomes2021.
   bool rigid_principle = false;
+  // The information rule (docs/algorithm.md, "What the data support"): a missing marker is estimated at frame f
+  // only when some marker is measured at f and either a marker of A_i is measured at f or f is at most this many
+  // frames past the marker's own last measured sample in the pass direction. Otherwise the marker drops out of
+  // the pass (its filter forgotten) until its next measured sample: the filter alone would extrapolate without
+  // bound, and a joint problem among estimated markers only carries their drift.
+  std::size_t horizon_frames = static_cast<std::size_t>(-1);
   // The markers the pass estimates, 1 per marker: a union of parts (PassParts), or empty for every marker with a
   // missing sample. Only these markers get a filter and pair statistics; the others are read where measured.
   std::vector<std::uint8_t> part;

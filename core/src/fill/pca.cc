@@ -20,6 +20,7 @@
 //     mapped back, x̂ = m₀ V₀ (V₀ᵀ V) Vᵀ; then undo the weights, the normalisation and the body frame.
 // The authors' code multiplies the scores by T = Vᵀ V₀, the transpose of the change of basis V₀ᵀ V used here; the
 // two agree when the bases match up to sign, which the small missing-marker weight arranges.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -152,9 +153,12 @@ void FillPca(Trial& trial, MethodContext& ctx) {
 
     // 3. Normalisation (population SD, as the authors' code) and distance weights.
     const Eigen::RowVectorXd mean = n_rows.colwise().mean();
+    // Conditioning: a coordinate that varied less than the measurement error over the training frames carries no
+    // information, and dividing by its tiny SD would turn any later movement into an enormous score (10^23 cm
+    // fills); its SD is floored at ε (measurement_error_mm).
+    const double eps = ctx.options.measurement_error_mm / MillimetresPerUnit(trial.units);
     Eigen::RowVectorXd sd = ((n_rows.rowwise() - mean).array().square().colwise().mean()).sqrt();
-    for (Eigen::Index c = 0; c < cols; ++c)
-      if (!(sd(c) > 0.0)) sd(c) = 1.0;
+    for (Eigen::Index c = 0; c < cols; ++c) sd(c) = std::max(sd(c), eps);
     Eigen::RowVectorXd weight(cols);
     for (std::size_t k = 0; k < kept.size(); ++k) {
       const double w = k == 0 ? kMissingMarkerWeight
@@ -175,16 +179,30 @@ void FillPca(Trial& trial, MethodContext& ctx) {
     const Eigen::MatrixXd v = full.vectors.leftCols(keep), v0 = zeroed.vectors.leftCols(keep);
     const Eigen::MatrixXd projector = v0 * (v0.transpose() * v) * v.transpose();  // cols × cols
 
-    // 5. Reconstruct the frames of the target's gaps that were asked for (every kept marker is present there).
+    // 5. Reconstruct the frames of the target's gaps that were asked for (every kept marker is present there). A
+    // reconstruction is a linear map of the frame's scores, so a frame far outside what the training frames span
+    // maps far outside too: a frame whose reconstructed offset from the centroid exceeds twice the largest the
+    // training frames had (plus ε) is refused, not written.
+    double reach = 0.0;  // the largest |target − centroid| over the training frames
+    for (Eigen::Index r = 0; r < n_rows.rows(); ++r) reach = std::max(reach, n_rows.row(r).head<3>().norm());
     Eigen::RowVectorXd mean_zeroed = mean;
     mean_zeroed.head<3>().setZero();
     for (std::size_t gap_index : gaps_of[target]) {
+      std::size_t refused = 0;
       for (std::size_t f = ctx.gaps[gap_index].first; f <= ctx.gaps[gap_index].last; ++f) {
         const Eigen::RowVectorXd m0 = (body_row(f) - mean_zeroed).cwiseProduct(scale);  // target columns stay 0
         const Eigen::RowVectorXd x = m0 * projector;
         const Eigen::Vector3d body = (mean.head<3>() + x.head<3>().cwiseQuotient(scale.head<3>())).transpose();
+        if (!(body.norm() <= 2.0 * reach + eps)) {
+          ++refused;
+          continue;
+        }
         fills.Add(f, target, body + centroid(f));
       }
+      if (refused > 0)
+        ctx.reasons[gap_index] = "pca: the neighbours' posture in these frames lies outside what the training "
+                                 "frames span, and the reconstruction would extrapolate (" +
+                                 std::to_string(refused) + " frames refused)";
     }
   }
   fills.WriteTo(trial);

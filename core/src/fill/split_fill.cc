@@ -77,6 +77,7 @@ std::uint64_t Fingerprint(const Trial& trial, const FillOptions& o, const Trial*
   d.Add(o.ukf_kappa);
   d.Add(o.measurement_error_mm);
   d.Add(static_cast<std::uint64_t>(o.bidirectional));
+  d.Add(o.extrapolation_horizon_s);
   return d.value();
 }
 
@@ -93,7 +94,7 @@ bool SameSplitOptions(const FillOptions& a, const FillOptions& b) {
   return a.method == b.method && a.max_auxiliary_markers == b.max_auxiliary_markers &&
          a.auxiliary_distance_sd_mm == b.auxiliary_distance_sd_mm && a.ukf_alpha == b.ukf_alpha &&
          a.ukf_beta == b.ukf_beta && a.ukf_kappa == b.ukf_kappa && a.measurement_error_mm == b.measurement_error_mm &&
-         a.bidirectional == b.bidirectional;
+         a.bidirectional == b.bidirectional && a.extrapolation_horizon_s == b.extrapolation_horizon_s;
 }
 
 // Checks what one pass given to FuseFillPasses says of itself against the trial; `name` names it in messages.
@@ -323,8 +324,9 @@ FillResult FuseFillPasses(const Trial& trial, const FillOptions& options,
   const Gathered f = Gather(by_direction[0]), b = Gather(by_direction[1]);
   const gomes::PassLookup fl = gomes::LookupOf(f.samples, f.xyz), bl = gomes::LookupOf(b.samples, b.xyz);
   return GuardedFill(trial, options, progress, calibration, [&](Trial& out, MethodContext& context) {
-    gomes::FuseLookups(out, plan, context.gaps, plan.need_forward ? &fl : nullptr,
-                       plan.need_backward ? &bl : nullptr, options.fusion_steepness, context.progress);
+    if (gomes::FuseLookups(out, plan, context.gaps, plan.need_forward ? &fl : nullptr,
+                           plan.need_backward ? &bl : nullptr, options.fusion_steepness, context.progress))
+      gomes::SayWhyLeft(out, context);
   });
 }
 

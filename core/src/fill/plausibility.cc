@@ -1,0 +1,254 @@
+#include "plausibility.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <Eigen/Dense>
+
+namespace gapfill {
+namespace {
+
+// How many partners a marker is checked against, and how many frames their distance statistics read at most
+// (evenly spread over the trial, so that a very long trial costs no more than this).
+constexpr std::size_t kPartners = 6;
+constexpr std::size_t kStatisticsFrames = 4000;
+// The measured volume's margin, as a share of its diagonal.
+constexpr double kVolumeMargin = 0.1;
+// A partner's distance range is widened by the larger of kSpreadTolerance of its standard deviations and
+// kRelativeTolerance of its mean (docs/algorithm.md, "What the data support": how these were chosen).
+constexpr double kSpreadTolerance = 4.0;
+constexpr double kRelativeTolerance = 0.2;
+
+Eigen::Vector3d At(const Trial& t, std::size_t f, std::size_t m) {
+  const double* p = t.at(f, m);
+  return {p[0], p[1], p[2]};
+}
+
+struct Partner {
+  std::size_t marker;
+  double lo, hi;  // the allowed distance range, tolerance included
+};
+
+// The steadiest partners of marker i: among the markers measured together with it on enough frames, the kPartners
+// whose distance to it varies least.
+std::vector<Partner> SteadiestPartners(const Trial& t, std::size_t i, const std::vector<std::size_t>& frames) {
+  struct Stats {
+    double n = 0, mean = 0, m2 = 0, lo = std::numeric_limits<double>::infinity(), hi = 0;
+  };
+  const std::size_t n = t.markers();
+  std::vector<Stats> s(n);
+  for (std::size_t f : frames) {
+    if (!t.present(f, i)) continue;
+    const Eigen::Vector3d pi = At(t, f, i);
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i || !t.present(f, j)) continue;
+      const double d = (pi - At(t, f, j)).norm();
+      Stats& x = s[j];
+      x.n += 1;
+      const double delta = d - x.mean;
+      x.mean += delta / x.n;
+      x.m2 += delta * (d - x.mean);
+      x.lo = std::min(x.lo, d);
+      x.hi = std::max(x.hi, d);
+    }
+  }
+  const double enough = std::max(10.0, 0.02 * static_cast<double>(frames.size()));
+  std::vector<std::pair<double, std::size_t>> order;  // (σ, j)
+  for (std::size_t j = 0; j < n; ++j)
+    if (j != i && s[j].n >= enough) order.emplace_back(std::sqrt(s[j].m2 / s[j].n), j);
+  std::sort(order.begin(), order.end());
+  std::vector<Partner> out;
+  for (std::size_t k = 0; k < order.size() && k < kPartners; ++k) {
+    const Stats& x = s[order[k].second];
+    const double tol = std::max(kSpreadTolerance * order[k].first, kRelativeTolerance * x.mean);
+    out.push_back({order[k].second, std::max(0.0, x.lo - tol), x.hi + tol});
+  }
+  return out;
+}
+
+bool Present(const Trial& t, std::size_t f, std::size_t m) { return t.state_at(f, m) != SampleState::kMissing; }
+
+void Remove(Trial& out, std::size_t f, std::size_t m, LeftCode code, std::vector<LeftCode>& codes) {
+  const std::size_t s = out.sample(f, m);
+  out.state[s] = SampleState::kMissing;
+  double* p = out.at(f, m);
+  p[0] = p[1] = p[2] = 0.0;
+  codes[s] = code;
+}
+
+// p(t) on [0, 1] from p0 (t = 0) to p1 (t = 1) with end tangents m0, m1 (per unit t).
+Eigen::Vector3d Hermite(const Eigen::Vector3d& p0, const Eigen::Vector3d& m0, const Eigen::Vector3d& p1,
+                        const Eigen::Vector3d& m1, double t) {
+  const double t2 = t * t, t3 = t2 * t;
+  return (2 * t3 - 3 * t2 + 1) * p0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * p1 + (t3 - t2) * m1;
+}
+
+}  // namespace
+
+std::string LeftCodeText(LeftCode code, const FillOptions& o) {
+  char buf[64];
+  switch (code) {
+    case LeftCode::kNone:
+    case LeftCode::kMethod: return "";
+    case LeftCode::kNonFinite: return "the estimate was not finite";
+    case LeftCode::kDropoutAtEnd:
+      return "no marker at all is measured in these frames, at the trial's start or end (the subject is out of the "
+             "capture volume or hidden from every camera); nothing is extrapolated into them";
+    case LeftCode::kDropoutLong:
+      std::snprintf(buf, sizeof buf, "%g", o.dropout_interpolation_s);
+      return std::string("no marker at all is measured in these frames, a drop-out longer than ") + buf +
+             " s (dropout_interpolation_s): nothing constrains an estimate there";
+    case LeftCode::kDropoutOneSided:
+      return "no marker at all is measured in these frames, and the marker has no sample on one side of the drop-out "
+             "to interpolate from";
+    case LeftCode::kOutsideVolume:
+      return "implausible estimate: outside the volume of the trial's measured samples by more than 10 % of its "
+             "diagonal";
+    case LeftCode::kPartnerDistance:
+      return "implausible estimate: its distances to the marker's steadiest partners leave the range the trial "
+             "measured";
+    case LeftCode::kSpeed:
+      std::snprintf(buf, sizeof buf, "%g", o.plausibility_speed_factor);
+      return std::string("implausible estimate: it moves faster than ") + buf +
+             " times the marker's fastest measured speed (plausibility_speed_factor)";
+    case LeftCode::kMaxGapFrames: return "";  // Fill() words it with the gap's length
+  }
+  return "";
+}
+
+void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, std::vector<LeftCode>& codes) {
+  const std::size_t frames = input.frames, n = input.markers();
+  if (frames == 0 || n == 0) return;
+  const double eps = options.measurement_error_mm / MillimetresPerUnit(input.units);
+
+  // What the measured samples say: frames with any measured marker, the volume, each marker's fastest speed.
+  std::vector<std::uint8_t> any_measured(frames, 0);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  std::vector<double> max_step(n, 0.0);  // the largest displacement between consecutive measured samples
+  std::vector<std::uint8_t> has_step(n, 0);
+  for (std::size_t f = 0; f < frames; ++f)
+    for (std::size_t m = 0; m < n; ++m) {
+      if (!Present(input, f, m)) continue;
+      any_measured[f] = 1;
+      const Eigen::Vector3d p = At(input, f, m);
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+      if (f > 0 && Present(input, f - 1, m)) {
+        max_step[m] = std::max(max_step[m], (p - At(input, f - 1, m)).norm());
+        has_step[m] = 1;
+      }
+    }
+  if (!std::isfinite(lo[0])) return;  // nothing measured: no method fills anything
+  const double margin = kVolumeMargin * (hi - lo).norm();
+  // A marker's own fastest step can miss the fastest moments of the trial when its gaps cover them, so the bound
+  // is at least the median over the markers of their fastest steps.
+  std::vector<double> steps;
+  for (std::size_t m = 0; m < n; ++m)
+    if (has_step[m]) steps.push_back(max_step[m]);
+  double typical_step = 0.0;
+  if (!steps.empty()) {
+    std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
+    typical_step = steps[steps.size() / 2];
+  }
+
+  std::vector<std::size_t> stat_frames;
+  const std::size_t stride = std::max<std::size_t>(1, (frames + kStatisticsFrames - 1) / kStatisticsFrames);
+  for (std::size_t f = 0; f < frames; f += stride) stat_frames.push_back(f);
+
+  // Frames where nothing is measured: whatever a method wrote there goes (a brief drop-out is interpolated in 3).
+  const std::size_t brief = static_cast<std::size_t>(std::floor(options.dropout_interpolation_s * input.rate + 1e-9));
+  for (std::size_t a = 0; a < frames;) {
+    if (any_measured[a]) {
+      ++a;
+      continue;
+    }
+    std::size_t b = a;
+    while (b + 1 < frames && !any_measured[b + 1]) ++b;
+    const LeftCode code = a == 0 || b + 1 == frames ? LeftCode::kDropoutAtEnd
+                          : b - a + 1 > brief        ? LeftCode::kDropoutLong
+                                                     : LeftCode::kDropoutOneSided;
+    for (std::size_t f = a; f <= b; ++f)
+      for (std::size_t m = 0; m < n; ++m) Remove(out, f, m, code, codes);
+    a = b + 1;
+  }
+
+  for (const Gap& g : FindGaps(input)) {
+    const std::size_t m = g.marker;
+    bool any_filled = false;
+    for (std::size_t f = g.first; f <= g.last && !any_filled; ++f)
+      any_filled = out.state_at(f, m) == SampleState::kFilled;
+    if (!any_filled) continue;
+
+    // 1. The volume and the partners.
+    const std::vector<Partner> partners = SteadiestPartners(input, m, stat_frames);
+    for (std::size_t f = g.first; f <= g.last; ++f) {
+      if (out.state_at(f, m) != SampleState::kFilled) continue;
+      const Eigen::Vector3d p = At(out, f, m);
+      if ((p - p.cwiseMax(lo).cwiseMin(hi)).norm() > margin) {  // its distance from the box
+        Remove(out, f, m, LeftCode::kOutsideVolume, codes);
+        continue;
+      }
+      std::size_t checked = 0, outside = 0;
+      for (const Partner& q : partners) {
+        if (!Present(input, f, q.marker)) continue;
+        ++checked;
+        const double d = (p - At(input, f, q.marker)).norm();
+        outside += d < q.lo || d > q.hi;
+      }
+      if (checked > 0 && 2 * outside > checked) Remove(out, f, m, LeftCode::kPartnerDistance, codes);
+    }
+
+    // 2. Speed: the marker cannot have travelled from where it was last measured before the gap (and to where it
+    // is next measured after it) faster than factor × its largest measured step per frame (or the markers'
+    // median largest step, if that is larger), plus the slack of the
+    // step onto the gap (3ε). Measured against those anchors, not frame to frame: a fill that jitters stays, a fill
+    // that runs away goes.
+    const double step = options.plausibility_speed_factor * std::max(max_step[m], typical_step);
+    const double slack = 3.0 * eps;
+    const bool before = g.first > 0, after = g.last + 1 < frames;
+    const Eigen::Vector3d p_before = before ? At(input, g.first - 1, m) : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d p_after = after ? At(input, g.last + 1, m) : Eigen::Vector3d::Zero();
+    for (std::size_t f = g.first; f <= g.last; ++f) {
+      if (out.state_at(f, m) != SampleState::kFilled) continue;
+      const Eigen::Vector3d p = At(out, f, m);
+      const bool too_fast =
+          (before && (p - p_before).norm() > step * static_cast<double>(f - g.first + 1) + slack) ||
+          (after && (p - p_after).norm() > step * static_cast<double>(g.last + 1 - f) + slack);
+      if (too_fast) Remove(out, f, m, LeftCode::kSpeed, codes);
+    }
+  }
+
+  // 3. Whole-body drop-outs: brief ones with the marker's own samples on both sides are interpolated; the rest of
+  // each drop-out stays missing.
+  for (std::size_t a = 0; a < frames;) {
+    if (any_measured[a]) {
+      ++a;
+      continue;
+    }
+    std::size_t b = a;
+    while (b + 1 < frames && !any_measured[b + 1]) ++b;
+    const bool inside = a > 0 && b + 1 < frames && b - a + 1 <= brief;
+    for (std::size_t m = 0; m < n && inside; ++m) {
+      if (!Present(out, a - 1, m) || !Present(out, b + 1, m)) continue;
+      const double span = static_cast<double>(b - a + 2);  // frames from a − 1 to b + 1
+      const Eigen::Vector3d p0 = At(out, a - 1, m), p1 = At(out, b + 1, m);
+      const Eigen::Vector3d m0 = a >= 2 && Present(out, a - 2, m) ? Eigen::Vector3d((p0 - At(out, a - 2, m)) * span)
+                                                                  : Eigen::Vector3d(p1 - p0);
+      const Eigen::Vector3d m1 = b + 2 < frames && Present(out, b + 2, m)
+                                     ? Eigen::Vector3d((At(out, b + 2, m) - p1) * span)
+                                     : Eigen::Vector3d(p1 - p0);
+      for (std::size_t f = a; f <= b; ++f) {
+        const Eigen::Vector3d p = Hermite(p0, m0, p1, m1, static_cast<double>(f - a + 1) / span);
+        double* q = out.at(f, m);
+        for (int k = 0; k < 3; ++k) q[k] = p[k];
+        out.state[out.sample(f, m)] = SampleState::kFilled;
+        codes[out.sample(f, m)] = LeftCode::kNone;
+      }
+    }
+    a = b + 1;
+  }
+}
+
+}  // namespace gapfill

@@ -1,0 +1,47 @@
+// Internal: the part of Fill()'s guard that keeps only what the data support (docs/algorithm.md, "What the data
+// support"). Whatever a method wrote, a filled sample is kept only where
+//  - its frame holds a measured sample of some marker, or it lies in a whole-body drop-out of at most
+//    dropout_interpolation_s with the marker's own samples on both sides; there it is replaced by the cubic
+//    Hermite interpolation between them (never an extrapolation);
+//  - it lies inside the box of every measured sample of the trial, widened by 10 % of the box's diagonal;
+//  - its distances to the marker's steadiest partners that are measured in its frame stay within the range the
+//    trial measured for them, widened by a tolerance (PartnerTolerance); a sample is implausible when more than
+//    half of those partners say so;
+//  - it is no farther from the marker's measured sample just before the gap (and just after it) than the marker
+//    could travel in the frames between at plausibility_speed_factor × its fastest measured speed, plus a slack
+//    for the step onto the gap.
+// The rest stays missing, each sample with its reason.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gapfill/fill.h"
+
+namespace gapfill {
+
+// Why the guard (or the method) left a missing sample, one code per sample.
+enum class LeftCode : std::uint8_t {
+  kNone = 0,         // filled (or measured)
+  kMethod,           // the method did not fill it (its own reason)
+  kNonFinite,        // the method's estimate was not finite
+  kDropoutAtEnd,     // a frame of a whole-body drop-out at the trial's start or end: nothing to interpolate from
+  kDropoutLong,      // a frame of a whole-body drop-out longer than dropout_interpolation_s
+  kDropoutOneSided,  // a frame of a brief drop-out, but the marker has no sample on one side of it
+  kOutsideVolume,
+  kPartnerDistance,
+  kSpeed,
+  kMaxGapFrames,
+};
+
+// The reason text of a code (kMethod has none: the method's reason is used).
+std::string LeftCodeText(LeftCode code, const FillOptions& options);
+
+// Applies the rules above to `out` (the method's result; measured samples already restored to `input`'s and
+// non-finite estimates already missing). `codes` (frames × markers) receives the code of every sample the guard
+// removed; samples it keeps or writes are left as they are.
+void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, std::vector<LeftCode>& codes);
+
+}  // namespace gapfill
