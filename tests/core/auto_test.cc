@@ -63,7 +63,8 @@ TEST(AutoFill, SaysWhyWhenNoCandidateCanFillAGap) {
   EXPECT_EQ(g.method, "auto");
   EXPECT_TRUE(std::isnan(g.estimated_error_mm));
   EXPECT_EQ(g.reason,
-            "no candidate method could fill it (linear: linear interpolation needs valid samples on both sides)");
+            "no candidate method could fill it (linear: linear interpolation needs valid samples on both sides; "
+            "spline: spline interpolation needs valid samples on both sides (it does not extrapolate))");
 }
 
 TEST(AutoFill, LeavesGapsThatNoCandidateCanFillWhenEveryMarkerIsMissingTogether) {

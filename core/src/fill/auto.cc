@@ -8,15 +8,23 @@
 // (same markers, same lengths, same offsets from each other; touching the start
 // or end of the trial, as the cluster does, by cropping the trial there),
 // knocked out there, and every candidate fills the copy; the RMSE over a gap's
-// copies is the candidate's expected error for that gap. The gap is then filled
-// with the best candidate that fills it completely (ties: the listed order);
-// its RMSE is reported as estimated_error_mm and its name as the gap's method.
+// copies is the candidate's expected error for that gap, reported as
+// estimated_error_mm.
 //
 // Copies of different clusters share one test trial where they fit apart from
 // each other (fewer fills); a copy avoids, where it can, the time spans of the
 // trial's own clusters, so that its frames are missing no more markers than the
 // gap's. A cluster with no place for a copy is tested gap by gap (each gap's
-// marker alone).
+// marker alone). The test trials of all rounds hold at most max(frames,
+// auto_trials × min(frames, 1000)) frames (a deterministic budget, so that a
+// recording with hundreds of gaps costs a few fills); clusters take their turns in a seeded
+// order, and a gap left untested is ranked by the tested gaps of about its
+// length.
+//
+// Every candidate then fills every gap once, what it wrote passes Fill()'s
+// guard on its own, and each sample of a gap comes from the best-ranked
+// candidate that filled it: a candidate that fills a gap only partly, or whose
+// stretch the guard rejects, gives way to the next for those samples only.
 //
 // Knock-out positions come from a 64-bit Mersenne Twister seeded with
 // (auto_seed, round), reduced by modulo rather than
@@ -33,11 +41,13 @@
 
 #include "comparator_util.h"
 #include "methods.h"
+#include "plausibility.h"
 
 namespace gapfill {
 namespace {
 
 constexpr double kUntested = std::numeric_limits<double>::infinity();
+constexpr std::size_t kTestFrames = 1000;  // per round, the test trials' frames at most (see the budget below)
 
 struct Candidate {
   const MethodInfo* method;
@@ -231,11 +241,23 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
   //    apart at least).
   std::vector<TestTrial> tests;
   auto overlaps = [](std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1) { return a0 <= b1 && b0 <= a1; };
+  // The work budget: the test trials of all rounds together hold at most max(frames, auto_trials × min(frames,
+  // kTestFrames)) frames (one full-length test trial at least), so that a long recording with hundreds of gaps (one copy each, a test trial for every few) costs a few
+  // fills, not a hundred. A cluster that does not fit in a round's budget is not tested in that round; the
+  // clusters take their turns in a seeded order that differs from round to round.
+  const std::size_t budget = std::max(
+      trial.frames, static_cast<std::size_t>(ctx.options.auto_trials) * std::min<std::size_t>(trial.frames, kTestFrames));
+  std::size_t spent = 0;
+  auto length_of = [](const TestTrial& t) { return t.copies.front().hi - t.copies.front().lo + 1; };
   for (int round = 0; round < ctx.options.auto_trials; ++round) {
     std::seed_seq seed{static_cast<std::uint32_t>(ctx.options.auto_seed), static_cast<std::uint32_t>(round)};
     std::mt19937_64 rng(seed);
     const std::size_t first_test = tests.size();
-    for (std::size_t k = 0; k < clusters.size(); ++k) {
+    std::vector<std::size_t> turn(clusters.size());
+    for (std::size_t k = 0; k < turn.size(); ++k) turn[k] = k;
+    if (round > 0)  // round 0 keeps the time order; later rounds shuffle (Fisher–Yates, modulo draws)
+      for (std::size_t k = turn.size(); k > 1; --k) std::swap(turn[k - 1], turn[rng() % k]);
+    for (const std::size_t k : turn) {
       const Cluster& c = clusters[k];
       if (shifts[k].empty()) continue;
       auto copy_span = [&](std::ptrdiff_t shift) {
@@ -263,7 +285,10 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
           if (clear_of_own(s)) clear.push_back(s);
         const std::ptrdiff_t s = pick(clear.empty() ? shifts[k] : clear);
         const auto [a, b] = copy_span(s);
-        tests.push_back({{{k, s, c.at_start ? a : 0, c.at_end ? b : trial.frames - 1}}, true});
+        const TestTrial cropped{{{k, s, c.at_start ? a : 0, c.at_end ? b : trial.frames - 1}}, true};
+        if (spent + length_of(cropped) > budget) continue;
+        spent += length_of(cropped);
+        tests.push_back(cropped);
         continue;
       }
       bool placed = false;
@@ -287,11 +312,12 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
           tests[t].copies.push_back({k, pick(fits), 0, trial.frames - 1});
           placed = true;
         }
-      if (!placed) {
+      if (!placed && spent + trial.frames <= budget) {
         std::vector<std::ptrdiff_t> clear;
         for (std::ptrdiff_t s : shifts[k])
           if (clear_of_own(s)) clear.push_back(s);
         tests.push_back({{{k, pick(clear.empty() ? shifts[k] : clear), 0, trial.frames - 1}}, false});
+        spent += trial.frames;
       }
     }
   }
@@ -353,56 +379,99 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
   for (std::size_t i = 0; i < ng; ++i)
     for (std::size_t c = 0; c < nc; ++c)
       if (!failed[i][c] && samples[i][c]) score[i][c] = std::sqrt(squared[i][c] / static_cast<double>(samples[i][c]));
+  // A gap whose cluster was never tested (no place for a copy, or not within the budget) is ranked by what the
+  // tested gaps of about its length showed (lengths within a factor of 2), pooled over their samples; without
+  // such gaps, by all tested gaps. Its estimate stays unknown.
+  std::vector<bool> tested(ng, false);
+  for (std::size_t i = 0; i < ng; ++i)
+    for (std::size_t c = 0; c < nc; ++c) tested[i] = tested[i] || samples[i][c] > 0 || failed[i][c];
+  auto pooled = [&](std::size_t i, bool similar_only) {
+    std::vector<double> sq(nc, 0.0);
+    std::vector<std::size_t> count(nc, 0);
+    const double len = static_cast<double>(ctx.gaps[i].length());
+    for (std::size_t j = 0; j < ng; ++j) {
+      if (!tested[j]) continue;
+      const double lj = static_cast<double>(ctx.gaps[j].length());
+      if (similar_only && (lj > 2.0 * len || len > 2.0 * lj)) continue;
+      for (std::size_t c = 0; c < nc; ++c) {
+        sq[c] += squared[j][c];
+        count[c] += samples[j][c];
+      }
+    }
+    std::vector<double> out(nc, kUntested);
+    for (std::size_t c = 0; c < nc; ++c)
+      if (count[c]) out[c] = std::sqrt(sq[c] / static_cast<double>(count[c]));
+    return out;
+  };
+  std::vector<std::vector<double>> rank = score;
+  for (std::size_t i = 0; i < ng; ++i) {
+    if (tested[i] || skip[i]) continue;
+    rank[i] = pooled(i, true);
+    bool any = false;
+    for (double v : rank[i]) any = any || std::isfinite(v);
+    if (!any) rank[i] = pooled(i, false);
+  }
 
-  // 4. Fill each gap with its best candidate; a gap the best one cannot fill
-  // goes to the next, round by round.
-  //    Every candidate fills from the input, so no gap's estimate depends on
-  //    another's.
+  // 4. Every candidate fills every gap once, from the input, and what it wrote passes Fill()'s guard on its own
+  //    (so that an implausible stretch of the best candidate goes to the next). Each gap then takes, sample by
+  //    sample, the best-ranked candidate that filled the sample (ties: the listed order).
   std::vector<std::vector<std::size_t>> order(ng);
   for (std::size_t i = 0; i < ng; ++i) {
     for (std::size_t c = 0; c < nc; ++c) order[i].push_back(c);
     std::stable_sort(order[i].begin(), order[i].end(),
-                     [&](std::size_t a, std::size_t b) { return score[i][a] < score[i][b]; });
+                     [&](std::size_t a, std::size_t b) { return rank[i][a] < rank[i][b]; });
   }
-  const Trial input = Crop(trial, 0,
-                           trial.frames - 1);  // without the source file, which methods never read
-  std::vector<bool> done(skip);
-  std::vector<std::string> first_failure(ng);
-  for (std::size_t round = 0; round < nc; ++round) {
-    if (!ctx.progress.Update(0.9 + 0.1 * static_cast<double>(round) / nc, "auto: filling")) return;
-    for (std::size_t c = 0; c < nc; ++c) {
-      std::vector<Gap> mine;
-      std::vector<std::size_t> index;
-      for (std::size_t i = 0; i < ng; ++i)
-        if (!done[i] && order[i][round] == c) {
-          mine.push_back(ctx.gaps[i]);
-          index.push_back(i);
+  const Trial input = Crop(trial, 0, trial.frames - 1);  // without the source file, which methods never read
+  std::vector<std::size_t> fill_gaps;
+  std::vector<Gap> mine;
+  for (std::size_t i = 0; i < ng; ++i)
+    if (!skip[i]) {
+      fill_gaps.push_back(i);
+      mine.push_back(ctx.gaps[i]);
+    }
+  std::vector<Trial> filled(nc);
+  std::vector<std::vector<std::string>> reasons(nc);
+  for (std::size_t c = 0; c < nc && !mine.empty(); ++c) {
+    if (!ctx.progress.Update(0.9 + 0.1 * static_cast<double>(c) / static_cast<double>(nc), "auto: filling")) return;
+    filled[c] = input;
+    Progress sub = ctx.progress.Sub(0.9 + 0.1 * static_cast<double>(c) / static_cast<double>(nc),
+                                    0.9 + 0.1 * static_cast<double>(c + 1) / static_cast<double>(nc));
+    if (!RunCandidate(candidates[c], filled[c], mine, ctx.calibration, sub, &reasons[c])) return;
+    std::vector<LeftCode> codes(input.state.size(), LeftCode::kNone);
+    for (std::size_t s2 = 0; s2 < input.state.size(); ++s2) {
+      if (input.state[s2] != SampleState::kMissing) continue;
+      const double* p = &filled[c].xyz[3 * s2];
+      if (filled[c].state[s2] != SampleState::kMissing && !(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])))
+        filled[c].state[s2] = SampleState::kMissing;
+    }
+    KeepPlausible(input, candidates[c].options, filled[c], codes);
+  }
+  for (std::size_t j = 0; j < fill_gaps.size(); ++j) {
+    const std::size_t i = fill_gaps[j];
+    const Gap& g = ctx.gaps[i];
+    std::size_t written = 0;
+    for (std::size_t f = g.first; f <= g.last; ++f)
+      for (std::size_t c : order[i]) {
+        if (filled[c].state_at(f, g.marker) != SampleState::kFilled) continue;
+        comparators::WriteFilled(trial, f, g.marker, comparators::Position(filled[c], f, g.marker));
+        if (ctx.chosen[i].empty()) {  // the gap is named after the best-ranked candidate that wrote any of it
+          ctx.chosen[i] = candidates[c].options.method;
+          if (std::isfinite(score[i][c])) ctx.estimated_error_mm[i] = score[i][c];
         }
-      if (mine.empty()) continue;
-      Trial work = input;
-      std::vector<std::string> reasons;
-      const double slot = 0.1 / static_cast<double>(nc * nc);
-      Progress sub = ctx.progress.Sub(0.9 + slot * static_cast<double>(round * nc + c),
-                                      0.9 + slot * static_cast<double>(round * nc + c + 1));
-      if (!RunCandidate(candidates[c], work, mine, ctx.calibration, sub, &reasons)) return;
-      for (std::size_t j = 0; j < mine.size(); ++j) {
-        const std::size_t i = index[j];
-        if (!FullyFilled(work, mine[j])) {
-          if (first_failure[i].empty())
-            first_failure[i] = candidates[c].options.method + ": " +
-                               (reasons[j].empty() ? std::string("left it (partly) missing") : reasons[j]);
-          continue;
-        }
-        for (std::size_t f = mine[j].first; f <= mine[j].last; ++f)
-          comparators::WriteFilled(trial, f, mine[j].marker, comparators::Position(work, f, mine[j].marker));
-        ctx.chosen[i] = candidates[c].options.method;
-        if (std::isfinite(score[i][c])) ctx.estimated_error_mm[i] = score[i][c];
-        done[i] = true;
+        ++written;
+        break;
       }
+    if (written == 0) {
+      std::string why;
+      for (std::size_t c : order[i]) {
+        const std::string& r = reasons[c][j];
+        why += (why.empty() ? "" : "; ") + candidates[c].options.method + ": " + (r.empty() ? "left it missing" : r);
+      }
+      ctx.reasons[i] = "no candidate method could fill it (" + why + ")";
+    } else if (written < g.length()) {
+      ctx.reasons[i] = "no candidate method could fill these frames plausibly";
     }
   }
-  for (std::size_t i = 0; i < ng; ++i)
-    if (!done[i]) ctx.reasons[i] = "no candidate method could fill it (" + first_failure[i] + ")";
 }
 
 }  // namespace
