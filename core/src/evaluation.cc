@@ -1,18 +1,17 @@
-// The evaluation experiments: the paper's protocol (§4.2-4.5) and its summary tables.
+// The evaluation experiments: the paper's protocol (§4.2-4.5) with its summary tables, and real occlusions moved
+// onto complete trials.
 #include "gapfill/evaluation.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "gapfill/error.h"
 
 namespace gapfill {
 namespace {
-
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 std::string Join(const std::vector<std::string>& parts, const char* separator) {
   std::string out;
@@ -30,22 +29,32 @@ void CheckMethods(const std::vector<std::string>& methods, std::vector<std::stri
   if (methods.empty()) errors.push_back("methods: empty list");
 }
 
-// Fills `gapped` with `method`, its progress a part of `progress`. A method that throws Error fills nothing; its
-// message is returned in `refusal`.
-FillResult FillWith(const Trial& gapped, const std::string& method, const Trial* calibration, Progress& progress,
-                    std::string& refusal) {
+struct TimedFill {
+  FillResult filled;
+  double seconds = 0.0;  // wall clock of Fill
+  std::string refusal;   // the message of the Error the method threw (it then filled nothing); empty if none
+  bool cancelled = false;
+};
+
+// Fills `gapped` with `method` as fill number `done` of `fills`, its progress that share of `progress`.
+TimedFill FillWith(const Trial& gapped, const std::string& method, const Trial* calibration, Progress& progress,
+                   std::size_t done, double fills) {
+  Progress part = progress.Sub(static_cast<double>(done) / fills, static_cast<double>(done + 1) / fills);
   FillOptions options;
   options.method = method;
-  FillResult filled;
+  TimedFill out;
+  const auto start = std::chrono::steady_clock::now();
   try {
-    filled = Fill(gapped, options, [&](double f, std::string_view stage) { return progress.Update(f, stage); },
-                  calibration);
+    out.filled = Fill(gapped, options, [&](double f, std::string_view stage) { return part.Update(f, stage); },
+                      calibration);
   } catch (const Error& e) {
-    refusal = e.what();
-    filled = FillResult{};
-    filled.trial = gapped;
+    out.refusal = e.what();
+    out.filled = FillResult{};
+    out.filled.trial = gapped;
   }
-  return filled;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.cancelled = out.filled.report.cancelled || progress.cancelled();
+  return out;
 }
 
 // The gaps of `filled.report` that carry an error estimate, each with the RMSE (mm) the fill made on it.
@@ -116,21 +125,14 @@ ProtocolResult RunProtocol(const Trial& original, std::string_view name, const P
           break;  // the other combinations of this configuration would fail the same way
         }
         for (const auto& method : options.methods) {
-          Progress part = progress.Sub(static_cast<double>(done) / fills, static_cast<double>(done + 1) / fills);
-          const auto start = std::chrono::steady_clock::now();
-          std::string refusal;
-          const FillResult filled = FillWith(gapped, method, calibration, part, refusal);
-          const double seconds = SecondsSince(start);
-          if (filled.report.cancelled || progress.cancelled()) {
-            out.cancelled = true;
-            return out;
-          }
-          if (!refusal.empty())
+          const TimedFill fill = FillWith(gapped, method, calibration, progress, done, fills);
+          if ((out.cancelled = fill.cancelled)) return out;
+          if (!fill.refusal.empty())
             out.notes.push_back(trial + ": " + method + " (" + std::to_string(length) + " frames, " +
                                 std::to_string(count) + " markers, seed " + std::to_string(seed) +
-                                ") failed and counts as filling nothing: " + refusal);
-          out.runs.push_back({trial, length, count, c, seed, method, Evaluate(original, filled.trial, mask), seconds,
-                              GapEstimates(original, filled)});
+                                ") failed and counts as filling nothing: " + fill.refusal);
+          out.runs.push_back({trial, length, count, c, seed, method, Evaluate(original, fill.filled.trial, mask),
+                              fill.seconds, GapEstimates(original, fill.filled)});
           ++done;
         }
       }
@@ -225,6 +227,241 @@ ProtocolSummary SummariseProtocol(const std::vector<ProtocolRun>& runs, const st
     }
   }
   return out;
+}
+
+
+std::uint64_t OcclusionSeed(std::uint64_t base, std::string_view recording_name, std::string_view trial_name,
+                            std::size_t combination) {
+  std::uint64_t h = SplitMix64(base ^ 0x6f63636c75646564ULL).Next();  // "occluded": apart from KnockoutSeed's
+  for (std::string_view name : {recording_name, trial_name}) {
+    std::uint64_t name_hash = 0xcbf29ce484222325ULL;  // FNV-1a
+    for (unsigned char c : name) name_hash = (name_hash ^ c) * 0x100000001b3ULL;
+    h = SplitMix64(h ^ name_hash).Next();
+  }
+  return SplitMix64(h ^ std::uint64_t{combination}).Next();
+}
+
+void CheckCompleteTrial(const Trial& trial) {
+  if (trial.markers() == 0 || trial.frames == 0)
+    throw Error(ErrorKind::kInvalidInput, "the complete trial has no marker or no frame");
+  const auto missing = std::count(trial.state.begin(), trial.state.end(), SampleState::kMissing);
+  if (missing > 0)
+    throw Error(ErrorKind::kInvalidInput,
+                "not a complete trial: " + std::to_string(missing) + " of " + std::to_string(trial.state.size()) +
+                    " samples are missing (the truth of every sample a moved occlusion removes must be known)");
+}
+
+namespace {
+
+// The recording's markers measured in at least one frame, ascending.
+std::vector<std::size_t> MeasuredMarkers(const Trial& recording) {
+  std::vector<std::size_t> out;
+  for (std::size_t m = 0; m < recording.markers(); ++m)
+    for (std::size_t f = 0; f < recording.frames; ++f)
+      if (recording.present(f, m)) {
+        out.push_back(m);
+        break;
+      }
+  return out;
+}
+
+}  // namespace
+
+void CheckNaturalGaps(const Trial& recording) {
+  for (std::size_t m : MeasuredMarkers(recording))
+    for (std::size_t f = 0; f < recording.frames; ++f)
+      if (!recording.present(f, m)) return;
+  throw Error(ErrorKind::kInvalidInput,
+              "the recording has no natural gap: every marker it measures at all is measured in every frame");
+}
+
+MovedOcclusions MoveOcclusions(const Trial& recording, const Trial& complete, std::uint64_t seed) {
+  CheckCompleteTrial(complete);
+  CheckNaturalGaps(recording);
+  const std::size_t n = complete.markers(), frames = complete.frames;
+  std::vector<std::size_t> pool = MeasuredMarkers(recording);
+
+  SplitMix64 rng(seed);
+  MovedOcclusions out;
+  // Frame i of the mask is the recording's frame source_frame[i].
+  std::vector<std::size_t> source_frame(std::min(frames, recording.frames));
+  if (frames >= recording.frames) {
+    out.offset = static_cast<std::size_t>(rng.Below(frames - recording.frames + 1));
+    for (std::size_t i = 0; i < source_frame.size(); ++i) source_frame[i] = i;
+  } else {
+    out.joined = true;
+    const std::size_t head = frames / 2;
+    for (std::size_t i = 0; i < frames; ++i) source_frame[i] = i < head ? i : recording.frames - (frames - i);
+  }
+  // A seeded permutation of the pool (Fisher-Yates), cycled over the trial's markers.
+  for (std::size_t i = pool.size(); i > 1; --i) std::swap(pool[i - 1], pool[rng.Below(i)]);
+  out.source_marker.resize(n);
+  for (std::size_t m = 0; m < n; ++m) out.source_marker[m] = pool[m % pool.size()];
+
+  const std::size_t window = source_frame.size();
+  out.truth = MakeEmptyTrial(complete.labels, window, complete.rate, complete.units);
+  out.truth.file_labels = complete.file_labels;
+  out.truth.first_frame = complete.first_frame + static_cast<std::int64_t>(out.offset);
+  std::copy_n(complete.xyz.begin() + static_cast<std::ptrdiff_t>(out.offset * n * 3), window * n * 3,
+              out.truth.xyz.begin());
+  std::fill(out.truth.state.begin(), out.truth.state.end(), SampleState::kMeasured);
+
+  out.mask.frames = window;
+  out.mask.markers = n;
+  out.mask.removed.assign(window * n, 0);
+  std::vector<bool> chosen(n, false);
+  for (std::size_t f = 0; f < window; ++f)
+    for (std::size_t m = 0; m < n; ++m)
+      if (!recording.present(source_frame[f], out.source_marker[m])) {
+        out.mask.removed[f * n + m] = 1;
+        chosen[m] = true;
+      }
+  for (std::size_t m = 0; m < n; ++m)
+    if (chosen[m]) {
+      out.mask.marker_indices.push_back(m);
+      out.mask.labels.push_back(complete.labels[m]);
+    }
+  if (out.mask.marker_indices.empty())
+    throw Error(ErrorKind::kInvalidInput,
+                "the moved occlusions remove no sample: the recording's markers chosen for the trial's " +
+                    std::to_string(n) + " markers are measured in every frame moved" +
+                    (out.joined ? " (its first " + std::to_string(frames / 2) + " and last " +
+                                      std::to_string(frames - frames / 2) + " frames)"
+                                : std::string()));
+  return out;
+}
+
+double OcclusionScore::coverage() const {
+  return removed ? static_cast<double>(filled) / static_cast<double>(removed) : 0.0;
+}
+
+double OcclusionScore::coverage_supported() const {
+  return removed_supported ? static_cast<double>(filled_supported) / static_cast<double>(removed_supported)
+                           : std::numeric_limits<double>::quiet_NaN();
+}
+
+OcclusionScore ScoreOcclusions(const Trial& truth, const Trial& filled, const KnockoutMask& mask) {
+  const std::size_t n = truth.markers();
+  if (mask.frames != truth.frames || mask.markers != n || mask.removed.size() != truth.frames * n ||
+      filled.frames != truth.frames || filled.markers() != n)
+    throw Error(ErrorKind::kInvalidInput,
+                "the truth (" + std::to_string(truth.frames) + " x " + std::to_string(n) + "), the filled trial (" +
+                    std::to_string(filled.frames) + " x " + std::to_string(filled.markers()) + ") and the mask (" +
+                    std::to_string(mask.frames) + " x " + std::to_string(mask.markers) +
+                    ") must have the same frames x markers");
+  const double truth_mm = MillimetresPerUnit(truth.units), filled_mm = MillimetresPerUnit(filled.units);
+  OcclusionScore out;
+  std::array<double, 3> lo, hi;
+  lo.fill(std::numeric_limits<double>::infinity());
+  hi.fill(-std::numeric_limits<double>::infinity());
+  for (std::size_t s = 0; s < truth.state.size(); ++s)
+    if (truth.state[s] == SampleState::kMeasured)
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], truth.xyz[s * 3 + k] * truth_mm);
+        hi[k] = std::max(hi[k], truth.xyz[s * 3 + k] * truth_mm);
+      }
+  out.diagonal_mm = lo[0] <= hi[0] ? std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) : 0.0;
+  const double limit_mm = kImplausibleShare * out.diagonal_mm;
+
+  double sum_sq = 0.0;
+  std::size_t finite = 0;
+  for (std::size_t f = 0; f < truth.frames; ++f) {
+    std::size_t measured = 0;  // markers still measured once the mask is applied
+    for (std::size_t m = 0; m < n; ++m)
+      measured += truth.state_at(f, m) == SampleState::kMeasured && !mask.removed[f * n + m];
+    const bool supported = measured >= 3;
+    for (std::size_t m = 0; m < n; ++m) {
+      const std::size_t s = f * n + m;
+      if (!mask.removed[s]) continue;
+      if (truth.state[s] == SampleState::kMissing)
+        throw Error(ErrorKind::kInvalidInput, "the mask removes marker " + truth.labels[m] + " at frame index " +
+                                                  std::to_string(f) + ", which the truth does not have");
+      ++out.removed;
+      out.removed_supported += supported;
+      if (filled.state[s] == SampleState::kMissing) continue;
+      ++out.filled;
+      out.filled_supported += supported;
+      double sq = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        const double d = filled.xyz[s * 3 + k] * filled_mm - truth.xyz[s * 3 + k] * truth_mm;
+        sq += d * d;
+      }
+      const double error = std::sqrt(sq);
+      if (!std::isfinite(error)) {
+        ++out.implausible;
+        out.worst_error_mm = std::numeric_limits<double>::infinity();
+        continue;
+      }
+      if (error > limit_mm) ++out.implausible;
+      out.worst_error_mm = std::max(out.worst_error_mm, error);
+      sum_sq += sq;
+      ++finite;
+    }
+  }
+  out.rmse_mm = finite ? std::sqrt(sum_sq / static_cast<double>(finite)) : std::numeric_limits<double>::quiet_NaN();
+  return out;
+}
+
+std::vector<std::string> ValidateOcclusionOptions(const OcclusionOptions& options) {
+  std::vector<std::string> errors;
+  CheckMethods(options.methods, errors);
+  if (options.combinations < 1) errors.push_back("combinations = 0: must be at least 1");
+  return errors;
+}
+
+OcclusionResult RunOcclusions(const Trial& recording, std::string_view recording_name, const Trial& complete,
+                              std::string_view trial_name, const OcclusionOptions& options, Progress& progress) {
+  if (const auto errors = ValidateOcclusionOptions(options); !errors.empty())
+    throw Error(ErrorKind::kInvalidOptions, Join(errors, "; "));
+  OcclusionResult out;
+  const double fills = static_cast<double>(options.combinations * options.methods.size());
+  std::size_t done = 0;
+  for (std::size_t c = 0; c < options.combinations; ++c) {
+    const std::uint64_t seed = OcclusionSeed(options.seed, recording_name, trial_name, c);
+    const MovedOcclusions moved = MoveOcclusions(recording, complete, seed);
+    Trial gapped = moved.truth;
+    ApplyMask(gapped, moved.mask);
+    for (const auto& method : options.methods) {
+      const TimedFill fill = FillWith(gapped, method, nullptr, progress, done, fills);
+      if ((out.cancelled = fill.cancelled)) return out;
+      if (!fill.refusal.empty())
+        out.notes.push_back(std::string(recording_name) + " on " + std::string(trial_name) + ": " + method +
+                            " failed and counts as filling nothing: " + fill.refusal);
+      out.runs.push_back({std::string(recording_name), std::string(trial_name), method, c, seed, moved.offset,
+                          moved.joined, ScoreOcclusions(moved.truth, fill.filled.trial, moved.mask), fill.seconds});
+      ++done;
+    }
+  }
+  progress.Update(1.0, "done");
+  return out;
+}
+
+OcclusionSummary SummariseOcclusions(const std::vector<const OcclusionRun*>& runs) {
+  OcclusionSummary s;
+  double rmse = 0.0, coverage = 0.0, supported = 0.0, seconds = 0.0;
+  std::size_t with_supported = 0;
+  for (const OcclusionRun* r : runs) {
+    ++s.fills;
+    if (std::isfinite(r->score.rmse_mm)) {
+      rmse += r->score.rmse_mm;
+      ++s.fills_with_rmse;
+    }
+    coverage += r->score.coverage();
+    if (r->score.removed_supported) {
+      supported += r->score.coverage_supported();
+      ++with_supported;
+    }
+    s.implausible += r->score.implausible;
+    s.worst_error_mm = std::max(s.worst_error_mm, r->score.worst_error_mm);
+    seconds += r->seconds;
+    s.max_seconds = std::max(s.max_seconds, r->seconds);
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  s.mean_rmse_mm = s.fills_with_rmse ? rmse / static_cast<double>(s.fills_with_rmse) : nan;
+  s.mean_coverage = s.fills ? coverage / static_cast<double>(s.fills) : nan;
+  s.mean_coverage_supported = with_supported ? supported / static_cast<double>(with_supported) : nan;
+  s.mean_seconds = s.fills ? seconds / static_cast<double>(s.fills) : nan;
+  return s;
 }
 
 }  // namespace gapfill

@@ -1,10 +1,15 @@
-// The evaluation experiments (evaluation.h): the paper's protocol run once in core, and its summary statistics.
+// The evaluation experiments (evaluation.h): the paper's protocol run once in core with its summary statistics, and
+// real occlusions moved onto complete trials.
 #include "gapfill/evaluation.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "gapfill/error.h"
+#include "gapfill/gaps.h"
 #include "gtest/gtest.h"
+#include "synthetic.h"
 #include "walker.h"
 
 namespace gapfill {
@@ -195,6 +200,240 @@ TEST(SummariseProtocol, FillsEachTableCellFromItsRunsInCentimetres) {
   EXPECT_DOUBLE_EQ(s.estimates[1].median_ratio, (1.5 + 4.5) / 2);
   EXPECT_EQ(s.estimates[1].chosen.at("pca"), 1u);
   EXPECT_DOUBLE_EQ(SummariseProtocol(runs, {"a", "b"}, o, RmseReading::kPose).per_method[0].mean, 6.0);
+}
+
+
+// --- Real occlusions moved onto a complete trial -------------------------------------------------------------
+
+// A recording of `frames` frames and `markers` markers, every sample measured, then `gaps` removed: only the
+// pattern of missing samples matters here.
+Trial Recording(std::size_t frames, std::size_t markers, const std::vector<Gap>& gaps) {
+  Trial t = testing::RigidClusterTrial(frames, markers);
+  for (const Gap& g : gaps) testing::RemoveSamples(t, g.marker, g.first, g.last);
+  return t;
+}
+
+Trial Gapped(const MovedOcclusions& moved) {
+  Trial t = moved.truth;
+  ApplyMask(t, moved.mask);
+  return t;
+}
+
+// Gaps of marker m of `t` as (first, last) pairs.
+std::vector<std::pair<std::size_t, std::size_t>> GapsOf(const Trial& t, std::size_t m) {
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  for (const Gap& g : FindGaps(t))
+    if (g.marker == m) out.push_back({g.first, g.last});
+  return out;
+}
+
+// R0: a middle gap; R1: a drop-out at the start; R2: one at the end; R3: never measured (an unused label).
+Trial FourMarkerRecording() {
+  return Recording(100, 4, {{0, 10, 19}, {1, 0, 4}, {2, 95, 99}, {3, 0, 99}});
+}
+
+TEST(MoveOcclusions, EachMarkerTakesAMeasuredSourcesGapsWithTheirLengthsAndEnds) {
+  const Trial recording = FourMarkerRecording();
+  const Trial complete = Walker(300);
+  const MovedOcclusions moved = MoveOcclusions(recording, complete, 11);
+  ASSERT_EQ(moved.truth.frames, 100u);
+  EXPECT_FALSE(moved.joined);
+  EXPECT_LE(moved.offset, 200u);
+  // The window is the complete trial's frames [offset, offset + 100), every sample measured.
+  EXPECT_EQ(moved.truth.at(0, 5)[0], complete.at(moved.offset, 5)[0]);
+  EXPECT_EQ(moved.truth.at(99, 40)[2], complete.at(moved.offset + 99, 40)[2]);
+  const Trial gapped = Gapped(moved);
+  const std::vector<std::vector<std::pair<std::size_t, std::size_t>>> expected{{{10, 19}}, {{0, 4}}, {{95, 99}}};
+  std::vector<int> used(3, 0);
+  for (std::size_t m = 0; m < complete.markers(); ++m) {
+    const std::size_t source = moved.source_marker[m];
+    ASSERT_LT(source, 3u) << "R3 is never measured and must not be a source";
+    ++used[source];
+    EXPECT_EQ(GapsOf(gapped, m), expected[source]) << complete.labels[m];
+    EXPECT_EQ(source, moved.source_marker[m % 3]) << "the permutation is cycled";
+  }
+  std::sort(used.begin(), used.end());
+  EXPECT_EQ(used, (std::vector<int>{13, 14, 14}));  // 41 markers cycled over a pool of 3
+}
+
+TEST(MoveOcclusions, ARecordingLongerThanTheTrialGivesItsFirstAndLastHalves) {
+  const Trial recording = FourMarkerRecording();
+  const Trial complete = Walker(61);
+  const MovedOcclusions moved = MoveOcclusions(recording, complete, 11);
+  EXPECT_TRUE(moved.joined);
+  EXPECT_EQ(moved.offset, 0u);
+  ASSERT_EQ(moved.truth.frames, 61u);
+  // Mask frames 0-29 are the recording's 0-29, frames 30-60 its last 31 (69-99): the end drop-out is at the end.
+  const Trial gapped = Gapped(moved);
+  const std::vector<std::vector<std::pair<std::size_t, std::size_t>>> expected{{{10, 19}}, {{0, 4}}, {{56, 60}}};
+  for (std::size_t m = 0; m < complete.markers(); ++m)
+    EXPECT_EQ(GapsOf(gapped, m), expected[moved.source_marker[m]]) << complete.labels[m];
+}
+
+TEST(MoveOcclusions, AWholeBodyDropOutStaysWholeBody) {
+  // Frames 40-44: no marker measured (the subject left the volume); R3 is never measured.
+  const Trial recording = Recording(100, 4, {{0, 40, 44}, {1, 40, 44}, {2, 38, 46}, {3, 0, 99}, {0, 70, 72}});
+  for (std::size_t trial_markers : {41, 2}) {
+    Trial complete = Walker(150);
+    if (trial_markers == 2) {
+      Trial two = MakeEmptyTrial({complete.labels[0], complete.labels[1]}, complete.frames, complete.rate,
+                                 complete.units);
+      for (std::size_t f = 0; f < complete.frames; ++f)
+        for (std::size_t m = 0; m < 2; ++m) {
+          std::copy_n(complete.at(f, m), 3, two.at(f, m));
+          two.state[two.sample(f, m)] = SampleState::kMeasured;
+        }
+      complete = two;
+    }
+    const Trial gapped = Gapped(MoveOcclusions(recording, complete, 5));
+    for (std::size_t f = 40; f <= 44; ++f)
+      for (std::size_t m = 0; m < gapped.markers(); ++m)
+        EXPECT_FALSE(gapped.present(f, m)) << "frame " << f << ", " << gapped.labels[m];
+    bool some_measured = false;
+    for (std::size_t m = 0; m < gapped.markers(); ++m) some_measured = some_measured || gapped.present(39, m);
+    EXPECT_TRUE(some_measured);
+  }
+}
+
+TEST(MoveOcclusions, TheSeedReproducesTheMoveAndAnotherSeedMovesElsewhere) {
+  const Trial recording = FourMarkerRecording();
+  const Trial complete = Walker(600);
+  const MovedOcclusions a = MoveOcclusions(recording, complete, 21), b = MoveOcclusions(recording, complete, 21);
+  EXPECT_EQ(a.offset, b.offset);
+  EXPECT_EQ(a.source_marker, b.source_marker);
+  EXPECT_EQ(a.mask.removed, b.mask.removed);
+  EXPECT_EQ(a.truth.xyz, b.truth.xyz);
+  bool differs = false;
+  for (std::uint64_t seed = 22; seed < 26; ++seed) {
+    const MovedOcclusions c = MoveOcclusions(recording, complete, seed);
+    differs = differs || c.offset != a.offset || c.source_marker != a.source_marker;
+  }
+  EXPECT_TRUE(differs);
+  EXPECT_EQ(OcclusionSeed(1, "rec.c3d", "walk.c3d", 0), OcclusionSeed(1, "rec.c3d", "walk.c3d", 0));
+  EXPECT_NE(OcclusionSeed(1, "rec.c3d", "walk.c3d", 0), OcclusionSeed(1, "walk.c3d", "rec.c3d", 0));
+  EXPECT_NE(OcclusionSeed(1, "rec.c3d", "walk.c3d", 0), OcclusionSeed(1, "rec.c3d", "walk.c3d", 1));
+  EXPECT_NE(OcclusionSeed(1, "rec.c3d", "walk.c3d", 0), OcclusionSeed(2, "rec.c3d", "walk.c3d", 0));
+}
+
+std::string MoveError(const Trial& recording, const Trial& complete) {
+  try {
+    MoveOcclusions(recording, complete, 1);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidInput);
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(MoveOcclusions, RejectsAnIncompleteTrialAndARecordingWithoutNaturalGaps) {
+  Trial incomplete = Walker(200);
+  incomplete.state[incomplete.sample(3, 4)] = SampleState::kMissing;
+  for (int k = 0; k < 3; ++k) incomplete.at(3, 4)[k] = 0.0;
+  EXPECT_EQ(MoveError(FourMarkerRecording(), incomplete),
+            "not a complete trial: 1 of 8200 samples are missing (the truth of every sample a moved occlusion "
+            "removes must be known)");
+  // Missing only where a label is never measured: no occlusion at all.
+  EXPECT_EQ(MoveError(Recording(100, 3, {{2, 0, 99}}), Walker(200)),
+            "the recording has no natural gap: every marker it measures at all is measured in every frame");
+  EXPECT_EQ(MoveError(Recording(100, 3, {{0, 0, 99}, {1, 0, 99}, {2, 0, 99}}), Walker(200)),
+            "the recording has no natural gap: every marker it measures at all is measured in every frame");
+}
+
+// 4 markers × 3 frames, marker m at (1000 · m, 0, 0) mm in every frame: the box is 3000 × 0 × 0 mm, so the
+// implausibility limit is 10 % of 3000 = 300 mm.
+Trial Line() {
+  Trial t = MakeEmptyTrial({"A", "B", "C", "D"}, 3, 100.0, Units::kMillimetres);
+  for (std::size_t f = 0; f < 3; ++f)
+    for (std::size_t m = 0; m < 4; ++m) {
+      t.at(f, m)[0] = 1000.0 * static_cast<double>(m);
+      t.state[t.sample(f, m)] = SampleState::kMeasured;
+    }
+  return t;
+}
+
+TEST(ScoreOcclusions, CountsCoverageImplausibleSamplesAndErrorsExactly) {
+  const Trial truth = Line();
+  KnockoutMask mask;
+  mask.frames = 3;
+  mask.markers = 4;
+  mask.removed.assign(12, 0);
+  // Frame 0 loses A (3 markers left: supported); frame 1 loses A and B (2 left: not supported); frame 2 loses C.
+  for (auto [f, m] : std::vector<std::pair<std::size_t, std::size_t>>{{0, 0}, {1, 0}, {1, 1}, {2, 2}})
+    mask.removed[f * 4 + m] = 1;
+  Trial filled = truth;
+  auto set = [&](std::size_t f, std::size_t m, double dx, double dy, SampleState s) {
+    filled.at(f, m)[0] += dx;
+    filled.at(f, m)[1] += dy;
+    filled.state[filled.sample(f, m)] = s;
+  };
+  set(0, 0, 3.0, 4.0, SampleState::kFilled);    // 5 mm off
+  set(1, 0, 1e5, 0.0, SampleState::kFilled);    // 100 m off: implausible
+  set(1, 1, 0.0, 0.0, SampleState::kMissing);   // left unfilled
+  set(2, 2, 0.0, 299.0, SampleState::kFilled);  // 299 mm off: within 10 % of the diagonal
+  filled.at(1, 1)[0] = 0.0;
+  const OcclusionScore s = ScoreOcclusions(truth, filled, mask);
+  EXPECT_EQ(s.diagonal_mm, 3000.0);
+  EXPECT_EQ(s.removed, 4u);
+  EXPECT_EQ(s.filled, 3u);
+  EXPECT_DOUBLE_EQ(s.coverage(), 0.75);
+  EXPECT_EQ(s.removed_supported, 2u);  // frames 0 and 2
+  EXPECT_EQ(s.filled_supported, 2u);
+  EXPECT_DOUBLE_EQ(s.coverage_supported(), 1.0);
+  EXPECT_EQ(s.implausible, 1u);
+  EXPECT_DOUBLE_EQ(s.worst_error_mm, 1e5);
+  EXPECT_DOUBLE_EQ(s.rmse_mm, std::sqrt((25.0 + 1e10 + 299.0 * 299.0) / 3.0));
+
+  set(2, 2, 0.0, 2.0, SampleState::kFilled);  // now 301 mm off: implausible too
+  EXPECT_EQ(ScoreOcclusions(truth, filled, mask).implausible, 2u);
+  filled.at(0, 0)[0] = std::numeric_limits<double>::quiet_NaN();  // a non-finite sample is implausible
+  const OcclusionScore n = ScoreOcclusions(truth, filled, mask);
+  EXPECT_EQ(n.implausible, 3u);
+  EXPECT_TRUE(std::isinf(n.worst_error_mm));
+  EXPECT_DOUBLE_EQ(n.rmse_mm, std::sqrt((1e10 + 301.0 * 301.0) / 2.0));  // over the finite ones
+
+  Trial unfilled = truth;
+  ApplyMask(unfilled, mask);
+  const OcclusionScore none = ScoreOcclusions(truth, unfilled, mask);
+  EXPECT_EQ(none.filled, 0u);
+  EXPECT_EQ(none.coverage(), 0.0);
+  EXPECT_TRUE(std::isnan(none.rmse_mm));
+  EXPECT_EQ(none.worst_error_mm, 0.0);
+}
+
+TEST(RunOcclusions, FillsTheMovedOcclusionsWithEveryMethodForEachSeededMove) {
+  Trial recording = Walker(200, 8);
+  synth::AddOcclusionGaps(recording, 8);
+  const Trial complete = Walker(300, 9);
+  OcclusionOptions o;
+  o.methods = {"linear", "spline"};
+  o.seed = 4;
+  o.combinations = 2;
+  Progress progress;
+  const OcclusionResult r = RunOcclusions(recording, "rec", complete, "walk", o, progress);
+  ASSERT_EQ(r.runs.size(), 4u);
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    const OcclusionRun& run = r.runs[i];
+    EXPECT_EQ(run.combination, i / 2);
+    EXPECT_EQ(run.method, o.methods[i % 2]);
+    EXPECT_EQ(run.seed, OcclusionSeed(4, "rec", "walk", i / 2));
+    const MovedOcclusions moved = MoveOcclusions(recording, complete, run.seed);
+    EXPECT_EQ(run.offset, moved.offset);
+    FillOptions fo;
+    fo.method = run.method;
+    const OcclusionScore expected = ScoreOcclusions(moved.truth, Fill(Gapped(moved), fo).trial, moved.mask);
+    EXPECT_EQ(run.score.filled, expected.filled);
+    EXPECT_EQ(run.score.rmse_mm, expected.rmse_mm);
+    EXPECT_EQ(run.score.removed, moved.mask.removed_samples());
+  }
+  EXPECT_NE(r.runs[0].offset, r.runs[2].offset);
+
+  const OcclusionSummary s = SummariseOcclusions({&r.runs[0], &r.runs[2]});
+  EXPECT_EQ(s.fills, 2u);
+  EXPECT_DOUBLE_EQ(s.mean_rmse_mm, (r.runs[0].score.rmse_mm + r.runs[2].score.rmse_mm) / 2);
+  EXPECT_DOUBLE_EQ(s.mean_coverage, (r.runs[0].score.coverage() + r.runs[2].score.coverage()) / 2);
+  EXPECT_EQ(s.max_seconds, std::max(r.runs[0].seconds, r.runs[2].seconds));
+  EXPECT_EQ(ValidateOcclusionOptions({{}, 1, 0}),
+            (std::vector<std::string>{"methods: empty list", "combinations = 0: must be at least 1"}));
 }
 
 }  // namespace

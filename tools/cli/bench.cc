@@ -1,5 +1,9 @@
 // gapfill bench FILES... : the experiment of §4.2-4.5 (gapfill::RunProtocol, evaluation.h) over any trials, printed
-// as the paper's Tables 4-7 in cm. This file only parses arguments and prints.
+// as the paper's Tables 4-7 in cm.
+// gapfill bench --masks-from RECORDING... COMPLETE... : the real-occlusion experiment (gapfill::RunOcclusions): the
+// missingness of each recording moved onto each complete trial, scored per method.
+// This file only parses arguments and prints.
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -221,11 +225,164 @@ std::string ProtocolJson(const ProtocolResult& result, const ProtocolOptions& op
   return o.str();
 }
 
+
+// A length in mm for a table: one decimal up to 10^5 mm, then three significant digits (a fill 10^12 m away).
+std::string Millimetres(double v) {
+  if (std::isnan(v)) return "-";
+  if (!std::isfinite(v)) return "non-finite";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, v < 1e5 ? "%.1f" : "%.3g", v);
+  return buf;
+}
+
+std::string Percent(double share) {
+  if (std::isnan(share)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", 100.0 * share);
+  return buf;
+}
+
+std::vector<std::string> OcclusionColumns(const OcclusionSummary& s) {
+  char mean_s[32], max_s[32];
+  std::snprintf(mean_s, sizeof mean_s, "%.3f", s.mean_seconds);
+  std::snprintf(max_s, sizeof max_s, "%.3f", s.max_seconds);
+  return {std::to_string(s.fills), Millimetres(s.mean_rmse_mm), Percent(s.mean_coverage),
+          Percent(s.mean_coverage_supported), std::to_string(s.implausible), Millimetres(s.worst_error_mm), mean_s,
+          max_s};
+}
+
+void PrintOcclusions(const OcclusionResult& result, const std::vector<std::string>& recordings,
+                     const std::vector<std::string>& trials, const OcclusionOptions& options) {
+  std::printf("gapfill bench --masks-from: %zu recordings x %zu complete trials x %zu moves, %zu methods, seed %llu; "
+              "errors in mm; implausible: a filled sample farther from the truth than %.0f %% of the diagonal of "
+              "the truth's box, or not finite\n",
+              recordings.size(), trials.size(), options.combinations, options.methods.size(),
+              static_cast<unsigned long long>(options.seed), 100.0 * kImplausibleShare);
+  const std::vector<std::string> columns{"Fills",       "RMSE mm",  "Coverage %", "Coverage >=3 %",
+                                         "Implausible", "Worst mm", "Mean s",     "Max s"};
+  auto select = [&](auto keep) {
+    std::vector<const OcclusionRun*> out;
+    for (const OcclusionRun& r : result.runs)
+      if (keep(r)) out.push_back(&r);
+    return out;
+  };
+  {
+    std::vector<std::string> header{"Method"};
+    header.insert(header.end(), columns.begin(), columns.end());
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& m : options.methods) {
+      std::vector<std::string> row{m};
+      const auto cols = OcclusionColumns(SummariseOcclusions(select([&](const OcclusionRun& r) { return r.method == m; })));
+      row.insert(row.end(), cols.begin(), cols.end());
+      rows.push_back(row);
+    }
+    PrintTable("Real occlusions per method: RMSE over the filled removed samples (mean over fills), coverage of the "
+               "removed samples (all; in frames where at least 3 markers are still measured), implausible samples "
+               "(total), worst error, seconds per fill",
+               header, rows);
+  }
+  {
+    std::vector<std::string> header{"Recording", "Trial", "Method"};
+    header.insert(header.end(), columns.begin(), columns.end());
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& rec : recordings)
+      for (const auto& trial : trials)
+        for (const auto& m : options.methods) {
+          const auto runs = select(
+              [&](const OcclusionRun& r) { return r.recording == rec && r.trial == trial && r.method == m; });
+          if (runs.empty()) continue;
+          std::vector<std::string> row{rec, trial, m};
+          const auto cols = OcclusionColumns(SummariseOcclusions(runs));
+          row.insert(row.end(), cols.begin(), cols.end());
+          rows.push_back(row);
+        }
+    PrintTable("Real occlusions per recording x complete trial x method", header, rows);
+  }
+  for (const auto& n : result.notes) std::printf("note: %s\n", n.c_str());
+}
+
+std::string OcclusionJson(const OcclusionResult& result, const OcclusionOptions& options) {
+  std::ostringstream o;
+  o << "{\n  \"experiment\": \"real-occlusions\",\n  \"seed\": \"" << options.seed
+    << "\",\n  \"combinations\": " << options.combinations << ",\n  \"implausible_share\": "
+    << JsonNumber(kImplausibleShare) << ",\n  \"runs\": [";
+  for (std::size_t i = 0; i < result.runs.size(); ++i) {
+    const OcclusionRun& r = result.runs[i];
+    const OcclusionScore& s = r.score;
+    o << (i ? "," : "") << "\n    {\"recording\": " << JsonString(r.recording) << ", \"trial\": "
+      << JsonString(r.trial) << ", \"combination\": " << r.combination << ", \"seed\": \"" << r.seed
+      << "\", \"offset\": " << r.offset << ", \"joined\": " << (r.joined ? "true" : "false")
+      << ", \"method\": " << JsonString(r.method) << ", \"removed\": " << s.removed << ", \"filled\": " << s.filled
+      << ", \"removed_supported\": " << s.removed_supported << ", \"filled_supported\": " << s.filled_supported
+      << ", \"coverage\": " << JsonNumber(s.coverage()) << ", \"coverage_supported\": "
+      << JsonNumber(s.coverage_supported()) << ", \"implausible\": " << s.implausible
+      << ", \"rmse_mm\": " << JsonNumber(s.rmse_mm) << ", \"worst_error_mm\": " << JsonNumber(s.worst_error_mm)
+      << ", \"diagonal_mm\": " << JsonNumber(s.diagonal_mm) << ", \"seconds\": " << JsonNumber(r.seconds) << "}";
+  }
+  o << (result.runs.empty() ? "" : "\n  ") << "],\n  \"notes\": [";
+  for (std::size_t i = 0; i < result.notes.size(); ++i) o << (i ? ", " : "") << JsonString(result.notes[i]);
+  o << "]\n}\n";
+  return o.str();
+}
+
+// bench --masks-from RECORDING (repeatable) COMPLETE... [--methods] [--seed] [--combos] [--json].
+int BenchOcclusions(const Args& args) {
+  for (const char* grid : {"lengths", "markers", "where", "metric", "calibration"})
+    if (args.has(grid))
+      Usage(std::string("--") + grid + " does not apply with --masks-from: the recordings' own gaps replace the "
+            "knockout grid, and no calibration trial is used");
+  if (args.positional.empty()) Usage("bench --masks-from needs at least one complete trial FILE");
+  OcclusionOptions options;
+  options.methods = MethodsOption(args);
+  const long combos = args.integer("combos", 1);
+  if (combos < 1) Usage("--combos: must be at least 1");
+  options.combinations = static_cast<std::size_t>(combos);
+  options.seed = SeedOption(args, 1);
+
+  // Every input is read and checked before the first fill, so a bad file fails at once, not hours in.
+  std::vector<Trial> recordings, trials;
+  std::vector<std::string> recording_names, trial_names;
+  auto read_all = [](const std::vector<std::string>& paths, void (*check)(const Trial&), std::vector<Trial>& read,
+                     std::vector<std::string>& names) {
+    for (const auto& path : paths) {
+      read.push_back(ReadTrialFile(path));
+      names.push_back(BaseName(path));
+      try {
+        check(read.back());
+      } catch (const Error& e) {
+        throw Failure(kBadInput, path, e.what());
+      }
+    }
+  };
+  read_all(args.options.at("masks-from"), CheckNaturalGaps, recordings, recording_names);
+  read_all(args.positional, CheckCompleteTrial, trials, trial_names);
+  OcclusionResult all;
+  for (std::size_t i = 0; i < recordings.size(); ++i)
+    for (std::size_t j = 0; j < trials.size(); ++j) {
+      std::fprintf(stderr, "gapfill bench: %s on %s (%zu frames, %zu markers)\n", recording_names[i].c_str(),
+                   trial_names[j].c_str(), trials[j].frames, trials[j].markers());
+      Progress progress;
+      OcclusionResult one;
+      try {
+        one = RunOcclusions(recordings[i], recording_names[i], trials[j], trial_names[j], options, progress);
+      } catch (const Error& e) {
+        throw Failure(kBadInput, args.options.at("masks-from")[i] + " on " + args.positional[j], e.what());
+      }
+      all.runs.insert(all.runs.end(), one.runs.begin(), one.runs.end());
+      all.notes.insert(all.notes.end(), one.notes.begin(), one.notes.end());
+    }
+  PrintOcclusions(all, recording_names, trial_names, options);
+  if (auto json_path = args.get("json")) WriteTextFile(*json_path, OcclusionJson(all, options));
+  return kOk;
+}
+
 }  // namespace
 
 int Bench(const std::vector<std::string>& argv) {
   const Args args = ParseArgs(
-      argv, {"methods", "lengths", "markers", "combos", "where", "seed", "json", "metric", "calibration"}, {});
+      argv, {"methods", "lengths", "markers", "combos", "where", "seed", "json", "metric", "calibration", "masks-from"},
+      {});
+  if (args.has("masks-from")) return BenchOcclusions(args);
   if (args.positional.empty()) Usage("bench needs at least one trial FILE");
   ProtocolOptions options;
   options.methods = MethodsOption(args);

@@ -24,7 +24,8 @@ const Command kCommands[] = {
     {"fill", "fill IN -o OUT [--method NAME] [--set name=value ...] [--calibration FILE] [--report FILE.json]", gapfill::cli::FillCommand},
     {"knockout", "knockout IN -o OUT --length L --markers N [--where middle|edge] [--seed S] --mask M.json", gapfill::cli::Knockout},
     {"eval", "eval --truth T --filled F --mask M.json [--json]   RMSE (mm) of a fill over knocked-out samples", gapfill::cli::Eval},
-    {"bench", "bench FILES... [--methods a,b] [--lengths 60,120,240,600] [--markers 1,2,4,...] [--combos 4] [--where middle|edge] [--seed S] [--json OUT]", gapfill::cli::Bench},
+    {"bench", "bench FILES... [--methods a,b] [--lengths 60,120,240,600] [--markers 1,2,4,...] [--combos 4] [--where middle|edge] [--seed S] [--json OUT]\n"
+              "  gapfill bench --masks-from RECORDING [--masks-from ...] COMPLETE... [--methods a,b] [--combos 1] [--seed S] [--json OUT]", gapfill::cli::Bench},
 };
 
 void PrintUsage(std::FILE* to) {

@@ -1,7 +1,10 @@
-// The evaluation experiment, run once in core for the CLI's `gapfill bench` and the page's "Validate": the paper's
-// protocol (§4.2-4.5): artificial gaps knocked out of a trial, every method, RMSE against the original, summarised
-// as in Tables 4-7. It does not print: it returns its runs and notes, and reports progress through
-// gapfill::Progress (cancellable between fills and inside each fill).
+// The evaluation experiments, run once in core for the CLI's `gapfill bench` and the page's "Validate":
+//  - the paper's protocol (§4.2-4.5): artificial gaps knocked out of a trial, every method, RMSE against the
+//    original, summarised as in Tables 4-7;
+//  - the real-occlusion experiment: the missingness of a real recording moved onto a complete trial, so the truth
+//    of every removed sample is known, scored by error, coverage and plausibility.
+// Neither prints: each returns its runs and notes, and reports progress through gapfill::Progress (cancellable
+// between fills and inside each fill).
 #pragma once
 
 #include <cstddef>
@@ -109,5 +112,107 @@ struct ProtocolSummary {
 };
 ProtocolSummary SummariseProtocol(const std::vector<ProtocolRun>& runs, const std::vector<std::string>& trials,
                                   const ProtocolOptions& options, RmseReading reading);
+
+// ---------------------------------------------------------------------------------------------------------------
+// Real occlusions moved onto a complete trial
+// ---------------------------------------------------------------------------------------------------------------
+
+// The missingness of `recording` moved onto `complete` (a trial with no missing sample):
+//  - Frames: `truth` is a window of `complete` as long as the recording (offset drawn from the seed), and mask
+//    frame f is the recording's frame f, so drop-outs at the ends stay at the ends and every gap keeps its length
+//    in frames. When `complete` is the shorter, `truth` is all of it and the mask takes the recording's first
+//    ⌊C/2⌋ frames followed by its last C − ⌊C/2⌋ frames (C: the complete trial's frames), so the start and end
+//    drop-outs still sit at the ends; a gap crossing the join is shortened (`joined` says this happened).
+//  - Markers: each marker of `complete` takes the pattern of one source marker of the recording, through a seeded
+//    permutation of the recording's markers that are measured at least once (a label never measured is unused,
+//    not occluded), cycled when the trial has more markers than the pool. A frame in which the recording measures
+//    no marker is therefore a frame in which the moved mask removes every marker.
+// The recording's rate is ignored: patterns move frame for frame.
+struct MovedOcclusions {
+  Trial truth;                            // the window of `complete`: every sample measured
+  KnockoutMask mask;                      // over truth: removed where the source marker is missing
+  std::size_t offset = 0;                 // truth's frame 0 is complete's frame `offset`
+  bool joined = false;                    // the recording was longer than `complete` (halves joined)
+  std::vector<std::size_t> source_marker;  // [marker of truth] = the recording's marker whose pattern it took
+};
+
+// Throws Error(kInvalidInput) when CheckCompleteTrial(complete) or CheckNaturalGaps(recording) does, or when the
+// moved mask removes nothing (the recording's gaps all fall in the part left out when the halves are joined).
+MovedOcclusions MoveOcclusions(const Trial& recording, const Trial& complete, std::uint64_t seed);
+
+// Throws Error(kInvalidInput) unless `trial` has a frame, a marker and no missing sample, saying how many are
+// missing.
+void CheckCompleteTrial(const Trial& trial);
+// Throws Error(kInvalidInput) unless some marker of `recording` that is measured at least once is missing in some
+// frame: a natural gap (a marker never measured is an unused label, not an occlusion).
+void CheckNaturalGaps(const Trial& recording);
+
+// A well-mixed seed for one (recording, complete trial, combination): independent of the order they are listed.
+std::uint64_t OcclusionSeed(std::uint64_t base, std::string_view recording_name, std::string_view trial_name,
+                            std::size_t combination);
+
+// How a fill did on the moved occlusions. A sample counts as filled when the fill left it not kMissing.
+struct OcclusionScore {
+  std::size_t removed = 0, filled = 0;
+  // Removed samples in frames where at least 3 markers are still measured (so a rigid or pose estimate is
+  // supported), and how many of them were filled.
+  std::size_t removed_supported = 0, filled_supported = 0;
+  // Filled samples that are not finite or lie farther from the truth than kImplausibleShare of the diagonal of
+  // the box spanned by every measured sample of the truth: a sample no user could accept.
+  std::size_t implausible = 0;
+  double rmse_mm = 0.0;         // over the filled removed samples with a finite error; NaN when there are none
+  double worst_error_mm = 0.0;  // largest finite |filled − truth| (mm); 0 when nothing was filled; inf when a
+                                // filled sample is not finite
+  double diagonal_mm = 0.0;     // the truth's box diagonal
+  double coverage() const;            // filled / removed
+  double coverage_supported() const;  // filled_supported / removed_supported; NaN when removed_supported is 0
+};
+constexpr double kImplausibleShare = 0.10;
+
+// Scores `filled` against `truth` over mask.removed (units of either converted to mm). Throws Error(kInvalidInput)
+// when the trials or the mask differ in frames or markers, or the mask removes a sample the truth lacks.
+OcclusionScore ScoreOcclusions(const Trial& truth, const Trial& filled, const KnockoutMask& mask);
+
+struct OcclusionOptions {
+  std::vector<std::string> methods;  // registered names, in table order
+  std::uint64_t seed = 1;            // base of OcclusionSeed
+  std::size_t combinations = 1;      // moves (offset, permutation) per recording × complete trial
+};
+std::vector<std::string> ValidateOcclusionOptions(const OcclusionOptions& options);
+
+struct OcclusionRun {
+  std::string recording, trial, method;
+  std::size_t combination = 0;
+  std::uint64_t seed = 0;  // OcclusionSeed(options.seed, recording, trial, combination)
+  std::size_t offset = 0;
+  bool joined = false;
+  OcclusionScore score;
+  double seconds = 0.0;    // wall clock of Fill
+};
+
+struct OcclusionResult {
+  std::vector<OcclusionRun> runs;  // by combination, then method (options order)
+  std::vector<std::string> notes;  // a method that refused the trial (it counts as filling nothing)
+  bool cancelled = false;
+};
+
+// Moves the recording's occlusions onto the complete trial (MoveOcclusions) once per combination and fills the
+// result with every method. No calibration trial is given: a user filling a real recording has none. Throws what
+// MoveOcclusions throws, and Error(kInvalidOptions) when ValidateOcclusionOptions fails.
+OcclusionResult RunOcclusions(const Trial& recording, std::string_view recording_name, const Trial& complete,
+                              std::string_view trial_name, const OcclusionOptions& options, Progress& progress);
+
+// Aggregate over a set of runs: means over fills (RMSE over the fills that filled something), implausible samples
+// summed, the worst error and the slowest fill.
+struct OcclusionSummary {
+  std::size_t fills = 0, fills_with_rmse = 0;
+  double mean_rmse_mm = 0.0;                // NaN when no fill filled anything
+  double mean_coverage = 0.0;
+  double mean_coverage_supported = 0.0;     // over the fills whose masks leave supported frames; NaN if none
+  std::size_t implausible = 0;
+  double worst_error_mm = 0.0;
+  double mean_seconds = 0.0, max_seconds = 0.0;
+};
+OcclusionSummary SummariseOcclusions(const std::vector<const OcclusionRun*>& runs);
 
 }  // namespace gapfill
