@@ -137,7 +137,8 @@ struct MovedOcclusions {
 };
 
 // Throws Error(kInvalidInput) when CheckCompleteTrial(complete) or CheckNaturalGaps(recording) does, or when the
-// moved mask removes nothing (the recording's gaps all fall in the part left out when the halves are joined).
+// moved mask removes nothing (the source markers drawn are measured in every frame moved: the trial has fewer
+// markers than the pool, or the recording's gaps all fall in the middle part left out when halves are joined).
 MovedOcclusions MoveOcclusions(const Trial& recording, const Trial& complete, std::uint64_t seed);
 
 // Throws Error(kInvalidInput) unless `trial` has a frame, a marker and no missing sample, saying how many are
