@@ -30,3 +30,13 @@ if(TARGET gapfill)
     set_tests_properties(cli.${name} PROPERTIES SKIP_RETURN_CODE 77)  # 77: ../shared/data absent, said so
   endforeach()
 endif()
+
+# Native threads (tools/parallel): not part of core, so not of the WASM suite either.
+if(TARGET gapfill_parallel)
+  add_executable(parallel_tests parallel/parallel_fill_test.cc support/body_trial.cc support/synthetic.cc
+                                support/test_data.cc)
+  target_include_directories(parallel_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(parallel_tests PRIVATE gapfill_parallel gapfill_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(parallel_tests PRIVATE GAPFILL_SHARED_DATA="${GAPFILL_SHARED_DATA}")
+  gtest_discover_tests(parallel_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()

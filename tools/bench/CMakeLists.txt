@@ -3,4 +3,4 @@
 find_package(benchmark REQUIRED)
 add_executable(gomes2021_bench gomes2021_bench.cc ${CMAKE_SOURCE_DIR}/tests/support/body_trial.cc)
 target_include_directories(gomes2021_bench PRIVATE ${CMAKE_SOURCE_DIR}/core/src ${CMAKE_SOURCE_DIR}/tests/support)
-target_link_libraries(gomes2021_bench PRIVATE gapfill_core benchmark::benchmark)
+target_link_libraries(gomes2021_bench PRIVATE gapfill_core gapfill_parallel benchmark::benchmark)

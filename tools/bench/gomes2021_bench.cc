@@ -4,6 +4,8 @@
 //
 // Benchmarks:
 //   Fill/<scale>              Fill() end to end; scale 1, 2, 4 multiplies frames and markers (and missing markers)
+//   ParallelFill/<threads>    the same fill (scale 1) by ParallelFill (tools/parallel) on 1 and 2 threads: the
+//                             split's passes and parts as jobs on std::thread; /1 is Fill() itself
 //   AuxiliaryMarkers          §3.1.1 alone
 //   PassWithoutGaps           one pass over the same trial with nothing missing: filters and running statistics,
 //                             no solves; twice this is what the two passes spend outside the solver
@@ -22,6 +24,7 @@
 #include "fill/passes.h"
 #include "gapfill/fill.h"
 #include "gapfill/formats.h"
+#include "parallel_fill.h"
 
 namespace {
 
@@ -68,6 +71,20 @@ void Fill(benchmark::State& state) {
   state.counters["filled"] = static_cast<double>(filled);
 }
 BENCHMARK(Fill)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+
+void ParallelFill(benchmark::State& state) {
+  const gapfill::Trial t = WithGaps(BaseTrial(1));
+  const unsigned threads = static_cast<unsigned>(state.range(0));
+  std::size_t filled = 0;
+  for (auto _ : state) {
+    const gapfill::FillResult r = gapfill::ParallelFill(t, gapfill::FillOptions{}, threads);
+    filled = r.report.samples_filled;
+    benchmark::DoNotOptimize(r.trial.xyz.data());
+  }
+  state.counters["threads"] = static_cast<double>(threads);
+  state.counters["filled"] = static_cast<double>(filled);
+}
+BENCHMARK(ParallelFill)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 void AuxiliaryMarkers(benchmark::State& state) {
   const gapfill::Trial t = WithGaps(BaseTrial(1));

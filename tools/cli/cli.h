@@ -19,6 +19,7 @@ constexpr int kOk = 0;
 constexpr int kUsage = 2;        // bad arguments or options
 constexpr int kBadInput = 3;     // an input file that cannot be read
 constexpr int kCannotWrite = 4;  // an output that cannot be written
+constexpr int kIncomplete = 5;   // a batch ran, but not every file was filled completely (its manifest says which)
 
 // Thrown by commands; main() prints "gapfill: <file>: <message>" (or "gapfill: <message>") and exits with status.
 struct Failure : std::runtime_error {

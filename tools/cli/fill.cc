@@ -1,10 +1,13 @@
-// gapfill fill IN -o OUT [--method NAME] [--set name=value ...] [--calibration FILE] [--report FILE.json]
+// gapfill fill IN -o OUT [--method NAME] [--set name=value ...] [--calibration FILE] [--report FILE.json] [-j N]
+// (several inputs, a folder or -o OUTDIR/: a batch, batch.cc)
 #include <cstdio>
 #include <map>
 
+#include "batch.h"
 #include "cli.h"
 #include "gapfill/error.h"
 #include "gapfill/fill.h"
+#include "parallel_fill.h"
 
 namespace gapfill::cli {
 namespace {
@@ -31,8 +34,9 @@ std::string ReportJson(const std::string& input, const Trial& t, const FillRepor
 }  // namespace
 
 int FillCommand(const std::vector<std::string>& argv) {
-  const Args args = ParseArgs(argv, {"output", "method", "set", "calibration", "report"}, {});
-  if (args.positional.size() != 1) Usage("fill takes exactly one input FILE");
+  const Args args = ParseArgs(argv, {"output", "method", "set", "calibration", "report", "j", "manifest", "shard"},
+                              {"force"});
+  if (args.positional.empty()) Usage("fill takes an input FILE, or several files and folders with -o OUTDIR");
   const std::string output = args.require("output");
   FillOptions options;
   if (auto m = args.get("method")) options.method = *m;
@@ -53,12 +57,13 @@ int FillCommand(const std::vector<std::string>& argv) {
     for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
     Usage(all);
   }
+  if (IsBatch(args)) return FillBatch(args, options);
   const Trial input = ReadTrialFile(args.positional[0]);
   std::optional<Trial> calibration;
   if (auto c = args.get("calibration")) calibration = ReadTrialFile(*c);
   FillResult result;
   try {
-    result = Fill(input, options, {}, calibration ? &*calibration : nullptr);
+    result = ParallelFill(input, options, JobsOption(args), {}, calibration ? &*calibration : nullptr);
   } catch (const Error& e) {
     if (e.kind() == ErrorKind::kInvalidOptions) Usage(e.what());
     throw;

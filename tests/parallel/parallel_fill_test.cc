@@ -1,0 +1,131 @@
+// ParallelFill (tools/parallel): gomes2021's split run as jobs on threads gives Fill()'s result bit for bit, on a
+// generated trial with any number of threads and on a real recording; other methods, cancellation and invalid
+// options behave as Fill(). SplitJobs covers each part of each needed pass exactly once, heaviest job first.
+#include <algorithm>
+#include <cstring>
+#include <set>
+#include <string>
+
+#include "body_trial.h"
+#include "gapfill/error.h"
+#include "gapfill/fill.h"
+#include "gapfill/formats.h"
+#include "gapfill/split_fill.h"
+#include "parallel_fill.h"
+#include "synthetic.h"
+#include "test_data.h"
+#include "gtest/gtest.h"
+
+namespace gapfill {
+namespace {
+
+void ExpectSameFill(const FillResult& a, const FillResult& b) {
+  ASSERT_EQ(a.trial.xyz.size(), b.trial.xyz.size());
+  EXPECT_EQ(std::memcmp(a.trial.xyz.data(), b.trial.xyz.data(), b.trial.xyz.size() * sizeof(double)), 0)
+      << "coordinates differ";
+  EXPECT_TRUE(a.trial.state == b.trial.state);
+  EXPECT_EQ(a.report.method, b.report.method);
+  EXPECT_EQ(a.report.samples_filled, b.report.samples_filled);
+  EXPECT_EQ(a.report.cancelled, b.report.cancelled);
+  ASSERT_EQ(a.report.gaps.size(), b.report.gaps.size());
+  for (std::size_t i = 0; i < a.report.gaps.size(); ++i) {
+    EXPECT_EQ(a.report.gaps[i].status, b.report.gaps[i].status);
+    EXPECT_EQ(a.report.gaps[i].reason, b.report.gaps[i].reason);
+  }
+}
+
+// Gaps in several parts (markers far apart on the body), at the start and the end too.
+Trial GappedBody() {
+  Trial t = testing::BodyTrial(480);
+  testing::RemoveSamples(t, 3, 100, 219);
+  testing::RemoveSamples(t, 4, 150, 260);
+  testing::RemoveSamples(t, 12, 0, 59);
+  testing::RemoveSamples(t, 20, 300, 301);
+  testing::RemoveSamples(t, 30, 200, 200);
+  testing::RemoveSamples(t, 38, 440, 479);
+  return t;
+}
+
+TEST(ParallelFill, EqualsFillBitForBitOnAnyNumberOfThreads) {
+  const Trial t = GappedBody();
+  const FillResult whole = Fill(t, FillOptions{});
+  ASSERT_GT(SplitJobs(SplitFill(t, FillOptions{}), 8).size(), 2u);  // the threads really share jobs out
+  for (unsigned threads : {2u, 3u, 8u}) {
+    SCOPED_TRACE("threads " + std::to_string(threads));
+    ExpectSameFill(ParallelFill(t, FillOptions{}, threads), whole);
+  }
+}
+
+TEST(ParallelFill, EqualsFillBitForBitOnARealRecording) {
+  GAPFILL_REQUIRE_SHARED_FILE(path, "fullbody/hdm05_mm_01-02_03.c3d");
+  Trial t = ReadTrial(testing::ReadFileBytes(path));
+  for (std::size_t m = 0; m < 14; ++m) testing::RemoveSamples(t, 1 + 3 * m, 500 + 7 * m, 1099 + 7 * m);
+  ExpectSameFill(ParallelFill(t, FillOptions{}, 2), Fill(t, FillOptions{}));
+}
+
+TEST(ParallelFill, OtherMethodsAreFillItself) {
+  const Trial t = GappedBody();
+  FillOptions o;
+  o.method = "spline";
+  ExpectSameFill(ParallelFill(t, o, 2), Fill(t, o));
+}
+
+TEST(ParallelFill, CancellingReturnsTheInputUnchanged) {
+  const Trial t = GappedBody();
+  const FillResult r = ParallelFill(t, FillOptions{}, 2, [](double, std::string_view) { return false; });
+  EXPECT_TRUE(r.report.cancelled);
+  EXPECT_EQ(std::memcmp(r.trial.xyz.data(), t.xyz.data(), t.xyz.size() * sizeof(double)), 0);
+  EXPECT_TRUE(r.trial.state == t.state);
+}
+
+TEST(ParallelFill, ProgressRisesToTheEnd) {
+  const Trial t = GappedBody();
+  double last = -1.0;
+  bool rising = true;
+  ParallelFill(t, FillOptions{}, 2, [&](double f, std::string_view) {
+    rising = rising && f >= last - 1e-12;  // serialised: never seen going back
+    last = f;
+    return true;
+  });
+  EXPECT_TRUE(rising);
+  EXPECT_DOUBLE_EQ(last, 1.0);
+}
+
+TEST(ParallelFill, InvalidOptionsThrowWhatFillThrows) {
+  const Trial t = GappedBody();
+  FillOptions o;
+  o.max_auxiliary_markers = 0;
+  try {
+    ParallelFill(t, o, 2);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidOptions);
+    EXPECT_NE(std::string(e.what()).find("max_auxiliary_markers = 0: must be at least 1"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(SplitJobs, CoverEveryPartOfEveryNeededPassOnceHeaviestFirst) {
+  const Trial t = GappedBody();
+  const SplitFill split(t, FillOptions{});
+  const std::size_t parts = split.parts().size();
+  ASSERT_GE(parts, 4u);
+  for (std::size_t per_pass : {1u, 2u, 100u}) {
+    const std::vector<SplitJob> jobs = SplitJobs(split, per_pass);
+    std::multiset<std::pair<int, std::size_t>> seen;
+    std::size_t forward_jobs = 0;
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      if (j > 0) EXPECT_GE(jobs[j - 1].weight, jobs[j].weight);
+      EXPECT_TRUE(std::is_sorted(jobs[j].parts.begin(), jobs[j].parts.end()));
+      forward_jobs += jobs[j].direction == PassDirection::kForward;
+      for (std::size_t k : jobs[j].parts) seen.insert({static_cast<int>(jobs[j].direction), k});
+    }
+    EXPECT_EQ(forward_jobs, std::min(per_pass, parts));
+    EXPECT_EQ(jobs.size(), 2 * std::min(per_pass, parts));
+    for (int d = 0; d < 2; ++d)
+      for (std::size_t k = 0; k < parts; ++k) EXPECT_EQ(seen.count({d, k}), 1u) << "pass " << d << " part " << k;
+  }
+}
+
+}  // namespace
+}  // namespace gapfill
