@@ -4,8 +4,9 @@
 // Contracts:
 // - Atomic outputs: each is written to a temporary file beside it (".NAME.gapfill-tmp-PID") and renamed, so an
 //   interrupted run never leaves a half-written output; a later run removes such leftovers of its own outputs.
-// - Resumable: an output newer than its input whose manifest row says it was made with the same method and
-//   options is skipped (status "skipped", the earlier row's figures), unless --force.
+// - Resumable: an output newer than its input whose manifest row (in --manifest, or OUTDIR's own manifest) says
+//   it was made with the same method and options is skipped (status "skipped", the earlier row's figures),
+//   unless --force.
 // - One bad file never stops the batch: it gets a "failed" row with the reason and the others go on.
 // - The manifest (JSON lines, one row per file, sorted by file; default OUTDIR/gapfill-manifest.jsonl) is a
 //   journal while the batch runs (a row appended as each file ends, so a killed run keeps what it finished) and
@@ -266,7 +267,11 @@ int FillBatch(const Args& args, const FillOptions& options) {
   std::vector<fs::path> outputs;
   for (const Item& item : items) outputs.push_back(outdir / item.relative);
   RemoveLeftovers(outputs);
-  const std::map<std::string, Row> earlier = ReadManifest(manifest_path);
+  // What earlier runs did: this run's manifest, and OUTDIR's own when this one is elsewhere (a shard's: the shards
+  // of a merged run may have fallen differently over the list).
+  std::map<std::string, Row> earlier = ReadManifest(manifest_path);
+  if (const fs::path merged = outdir / kManifestName; merged != manifest_path)
+    earlier.merge(ReadManifest(merged));  // keeps this run's manifest's row where both have one
 
   std::error_code ec;
   if (manifest_path.has_parent_path()) fs::create_directories(manifest_path.parent_path(), ec);

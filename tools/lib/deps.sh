@@ -1,5 +1,5 @@
 # Installs the Debian packages a stage needs, only those that are missing. Sourced by tools/test and tools/serve.
-# Usage: gapfill_deps native|wasm|web ...
+# Usage: gapfill_deps native|wasm|web|serve|cluster ...
 gapfill_deps() {
   local want=()
   for group in "$@"; do
@@ -8,6 +8,7 @@ gapfill_deps() {
       wasm) want+=(emscripten) ;;
       web) want+=(chromium) ;;
       serve) want+=(python3) ;;
+      cluster) want+=(slurm-wlm munge parallel) ;;  # tests/cli/cluster_*.sh: a private single-node Slurm, GNU parallel
     esac
   done
   local missing=()
