@@ -6,6 +6,9 @@
 //   Fill/<scale>              Fill() end to end; scale 1, 2, 4 multiplies frames and markers (and missing markers)
 //   ParallelFill/<threads>    the same fill (scale 1) by ParallelFill (tools/parallel) on 1 and 2 threads: the
 //                             split's passes and parts as jobs on std::thread; /1 is Fill() itself
+//   SplitJobsInOneThread/<n>  every job of SplitJobs(split, n) run one after the other, and the fusion: the work
+//                             the threads share, against Fill/1's (more jobs balance better but each reruns the
+//                             filters of its markers' pass)
 //   AuxiliaryMarkers          §3.1.1 alone
 //   PassWithoutGaps           one pass over the same trial with nothing missing: filters and running statistics,
 //                             no solves; twice this is what the two passes spend outside the solver
@@ -85,6 +88,24 @@ void ParallelFill(benchmark::State& state) {
   state.counters["filled"] = static_cast<double>(filled);
 }
 BENCHMARK(ParallelFill)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+
+void SplitJobsInOneThread(benchmark::State& state) {
+  const gapfill::Trial t = WithGaps(BaseTrial(1));
+  const gapfill::FillOptions o;
+  std::size_t jobs = 0;
+  for (auto _ : state) {
+    const gapfill::SplitFill split(t, o);
+    const auto list = gapfill::SplitJobs(split, static_cast<std::size_t>(state.range(0)));
+    std::vector<gapfill::PassEstimates> passes;
+    for (const auto& job : list) passes.push_back(split.Run(job.direction, job.parts));
+    std::vector<const gapfill::PassEstimates*> given;
+    for (const auto& p : passes) given.push_back(&p);
+    benchmark::DoNotOptimize(gapfill::FuseFillPasses(t, o, given).trial.xyz.data());
+    jobs = list.size();
+  }
+  state.counters["jobs"] = static_cast<double>(jobs);
+}
+BENCHMARK(SplitJobsInOneThread)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
 
 void AuxiliaryMarkers(benchmark::State& state) {
   const gapfill::Trial t = WithGaps(BaseTrial(1));
