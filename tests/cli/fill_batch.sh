@@ -65,6 +65,13 @@ grep -q '"status": "skipped"' "$m" && fail "--force skipped a file: $(cat "$m")"
 "$gapfill" fill in -o out --set fusion_steepness=5 >/dev/null
 grep -q '"status": "skipped"' "$m" && fail "other options skipped a file: $(cat "$m")"
 
+# An input that is its own output is refused, and left as it was.
+cp ref/c.csv same.csv
+"$gapfill" fill same.csv ref/c.csv -o . >stdout 2>stderr
+[ $? -eq 5 ] || fail "a batch whose output is its input exited $?"
+grep -qF "same.csv: the output would replace its input; choose another -o" stderr || fail "same.csv: $(cat stderr)"
+cmp -s same.csv ref/c.csv || fail "same.csv was changed"
+
 # Killed mid-run (SIGKILL: nothing can tidy up), then started again.
 mkdir -p big
 for s in 1 2 3 4 5 6; do synth_to 2400 "$s" "big/t$s.c3d"; done

@@ -22,6 +22,9 @@ expect 2 "gapfill: --report is for one file; a batch writes a manifest (--manife
 expect 2 "gapfill: -j: -1 must be in [0, 1024] (0: one per core)" fill in.csv -o out.csv -j -1
 expect 2 "gapfill: --shard: '3/3' is not K/N with 0 <= K < N" fill a.csv b.csv -o out/ --shard 3/3
 expect 3 "gapfill: /nonexistent/dir: no such file or folder" fill /nonexistent/dir -o out/
+touch "${TMPDIR:-/tmp}/gapfill-usage-$$.c3d"
+expect 2 "gapfill: -o ${TMPDIR:-/tmp}/gapfill-usage-$$.c3d is a file; a batch writes into a folder" fill a.csv b.csv -o "${TMPDIR:-/tmp}/gapfill-usage-$$.c3d"
+rm -f "${TMPDIR:-/tmp}/gapfill-usage-$$.c3d"
 "$bin" --help | grep -qF "gapfill fill IN -o OUT" || fail "--help does not list fill"
 "$bin" --version | grep -qE "^gapfill [0-9]+\.[0-9]+\.[0-9]+$" || fail "--version: $("$bin" --version 2>&1)"
 for c in info convert fill knockout eval bench; do

@@ -259,6 +259,9 @@ int FillBatch(const Args& args, const FillOptions& options) {
   if (calibration_path) calibration = ReadTrialFile(*calibration_path);
   const std::string key = OptionsKey(options, calibration_path);
 
+  std::error_code ec;
+  if (fs::exists(outdir, ec) && !fs::is_directory(outdir, ec))
+    Usage("-o " + outdir.string() + " is a file; a batch writes into a folder");
   std::vector<Item> items;
   {
     const std::vector<Item> all = CollectInputs(args.positional, outdir);
@@ -273,7 +276,6 @@ int FillBatch(const Args& args, const FillOptions& options) {
   if (const fs::path merged = outdir / kManifestName; merged != manifest_path)
     earlier.merge(ReadManifest(merged));  // keeps this run's manifest's row where both have one
 
-  std::error_code ec;
   if (manifest_path.has_parent_path()) fs::create_directories(manifest_path.parent_path(), ec);
   std::ofstream journal(manifest_path, std::ios::app);
   if (!journal) throw Failure(kCannotWrite, manifest_path.string(), "cannot write the manifest");
@@ -328,6 +330,9 @@ int FillBatch(const Args& args, const FillOptions& options) {
         }
       }
       try {
+        std::error_code same;
+        if (fs::equivalent(item.input, out, same))
+          throw Failure(kCannotWrite, out.string(), "the output would replace its input; choose another -o");
         const Trial input = ReadTrialFile(item.input.string());
         const FillResult result = ParallelFill(input, options, per_fill, {}, calibration ? &*calibration : nullptr);
         const FillReport& r = result.report;
