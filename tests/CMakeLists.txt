@@ -34,7 +34,7 @@ endif()
 # Native threads (tools/parallel): not part of core, so not of the WASM suite either.
 if(TARGET gapfill_parallel)
   add_executable(parallel_tests parallel/parallel_fill_test.cc support/body_trial.cc support/synthetic.cc
-                                support/test_data.cc)
+                                support/test_data.cc support/same_fill.cc)
   target_include_directories(parallel_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(parallel_tests PRIVATE gapfill_parallel gapfill_core GTest::gtest GTest::gtest_main)
   target_compile_definitions(parallel_tests PRIVATE GAPFILL_SHARED_DATA="${GAPFILL_SHARED_DATA}")

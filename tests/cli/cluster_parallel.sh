@@ -5,6 +5,7 @@
 # Skips (77) where GNU parallel is not installed. Args: $1 gapfill binary.
 set -u
 source "$(dirname "$0")/lib/walker.sh"
+source "$(dirname "$0")/lib/same_batch.sh"
 cluster="$(cd "$(dirname "$0")/../../tools/cluster" && pwd)"
 command -v parallel >/dev/null || { echo "SKIPPED: GNU parallel not found (tools/lib/deps.sh installs it)"; exit 77; }
 mkdir -p "$dir/in/a" "$dir/in/b"
@@ -16,14 +17,7 @@ done
 GAPFILL="$gapfill" "$cluster/parallel-fill" "2/:" 3 "$dir/in" -o "$dir/par" >"$dir/log" 2>&1 ||
   fail "parallel-fill exited $?: $(cat "$dir/log")"
 [ "$(ls "$dir"/par/manifests/shard-*.jsonl | wc -l)" -eq 3 ] || fail "expected 3 shard manifests"
-(cd "$dir/one" && find . -type f ! -name gapfill-manifest.jsonl | sort) >"$dir/one.list"
-(cd "$dir/par" && find . -type f ! -name gapfill-manifest.jsonl ! -path './manifests/*' | sort) >"$dir/par.list"
-[ "$(wc -l <"$dir/one.list")" -eq 5 ] || fail "the single-machine batch wrote $(wc -l <"$dir/one.list") files"
-diff "$dir/one.list" "$dir/par.list" >/dev/null || fail "parallel-fill wrote other files: $(diff "$dir/one.list" "$dir/par.list")"
-while read -r f; do cmp -s "$dir/one/$f" "$dir/par/$f" || fail "$f differs between parallel-fill and one batch"; done <"$dir/one.list"
-strip() { sed -E 's/"seconds": [0-9.]+/"seconds": _/' "$1" | LC_ALL=C sort; }
-[ "$(strip "$dir/one/gapfill-manifest.jsonl")" = "$(strip "$dir/par/gapfill-manifest.jsonl")" ] ||
-  fail "the merged manifest differs from one batch's"
+same_batch "$dir/one" "$dir/par" 5 "parallel-fill"
 # A corrupt file: its shard exits 5, the others go on, and the merged run says so.
 printf 'not a trial\n' >"$dir/in/b/broken.c3d"
 GAPFILL="$gapfill" "$cluster/parallel-fill" ":" 3 "$dir/in" -o "$dir/par" >"$dir/log" 2>&1

@@ -7,6 +7,7 @@
 # Slurm is not installed or cannot start. Args: $1 gapfill binary.
 set -u
 source "$(dirname "$0")/lib/walker.sh"
+source "$(dirname "$0")/lib/same_batch.sh"
 cluster="$(cd "$(dirname "$0")/../../tools/cluster" && pwd)"
 s="$dir/slurm"
 trap '"$cluster/local-slurm" stop "$s"; rm -rf "$dir"' EXIT
@@ -43,12 +44,5 @@ done
 "$cluster/merge-manifests" "$dir/array" >/dev/null || fail "merge-manifests exited $?: $(cat "$dir"/gapfill-*.log)"
 [ "$(ls "$dir"/array/manifests/shard-*.jsonl | wc -l)" -eq 3 ] || fail "expected 3 shard manifests"
 
-(cd "$dir/one" && find . -type f ! -name gapfill-manifest.jsonl | sort) >"$dir/one.list"
-(cd "$dir/array" && find . -type f ! -name gapfill-manifest.jsonl ! -path './manifests/*' | sort) >"$dir/array.list"
-[ "$(wc -l <"$dir/one.list")" -eq 7 ] || fail "the single-machine batch wrote $(wc -l <"$dir/one.list") files"
-diff "$dir/one.list" "$dir/array.list" >/dev/null || fail "the array wrote other files: $(diff "$dir/one.list" "$dir/array.list")"
-while read -r f; do cmp -s "$dir/one/$f" "$dir/array/$f" || fail "$f differs between the array and one batch"; done <"$dir/one.list"
-strip() { sed -E 's/"seconds": [0-9.]+/"seconds": _/' "$1" | LC_ALL=C sort; }
-[ "$(strip "$dir/one/gapfill-manifest.jsonl")" = "$(strip "$dir/array/gapfill-manifest.jsonl")" ] ||
-  fail "the merged manifest differs from one batch's"
+same_batch "$dir/one" "$dir/array" 7 "the array"
 echo "cluster slurm: all checks passed (job $job, 3 tasks, 7 files)"

@@ -14,6 +14,7 @@
 #include "gapfill/knockout.h"
 #include "gapfill/split_fill.h"
 #include "body_trial.h"
+#include "same_fill.h"
 #include "synthetic.h"
 #include "test_data.h"
 #include "gtest/gtest.h"
@@ -21,27 +22,7 @@
 namespace gapfill {
 namespace {
 
-void ExpectSameFill(const FillResult& split, const FillResult& whole) {
-  ASSERT_EQ(split.trial.xyz.size(), whole.trial.xyz.size());
-  EXPECT_EQ(std::memcmp(split.trial.xyz.data(), whole.trial.xyz.data(), whole.trial.xyz.size() * sizeof(double)), 0)
-      << "coordinates differ";
-  EXPECT_TRUE(split.trial.state == whole.trial.state);
-  EXPECT_EQ(split.trial.labels, whole.trial.labels);
-  const FillReport &a = split.report, &b = whole.report;
-  EXPECT_EQ(a.method, b.method);
-  EXPECT_EQ(a.samples_missing, b.samples_missing);
-  EXPECT_EQ(a.samples_filled, b.samples_filled);
-  EXPECT_EQ(a.cancelled, b.cancelled);
-  EXPECT_EQ(a.notes, b.notes);
-  ASSERT_EQ(a.gaps.size(), b.gaps.size());
-  for (std::size_t i = 0; i < a.gaps.size(); ++i) {
-    EXPECT_TRUE(a.gaps[i].gap == b.gaps[i].gap);
-    EXPECT_EQ(a.gaps[i].status, b.gaps[i].status);
-    EXPECT_EQ(a.gaps[i].filled_samples, b.gaps[i].filled_samples);
-    EXPECT_EQ(a.gaps[i].reason, b.gaps[i].reason);
-    EXPECT_EQ(a.gaps[i].method, b.gaps[i].method);
-  }
-}
+using testing::ExpectSameFill;
 
 // Runs the needed passes apart, as two workers would, fuses them and compares with Fill().
 FillResult FuseApart(const Trial& t, const FillOptions& o, const Trial* calibration = nullptr) {

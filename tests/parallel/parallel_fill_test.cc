@@ -12,6 +12,7 @@
 #include "gapfill/formats.h"
 #include "gapfill/split_fill.h"
 #include "parallel_fill.h"
+#include "same_fill.h"
 #include "synthetic.h"
 #include "test_data.h"
 #include "gtest/gtest.h"
@@ -19,20 +20,7 @@
 namespace gapfill {
 namespace {
 
-void ExpectSameFill(const FillResult& a, const FillResult& b) {
-  ASSERT_EQ(a.trial.xyz.size(), b.trial.xyz.size());
-  EXPECT_EQ(std::memcmp(a.trial.xyz.data(), b.trial.xyz.data(), b.trial.xyz.size() * sizeof(double)), 0)
-      << "coordinates differ";
-  EXPECT_TRUE(a.trial.state == b.trial.state);
-  EXPECT_EQ(a.report.method, b.report.method);
-  EXPECT_EQ(a.report.samples_filled, b.report.samples_filled);
-  EXPECT_EQ(a.report.cancelled, b.report.cancelled);
-  ASSERT_EQ(a.report.gaps.size(), b.report.gaps.size());
-  for (std::size_t i = 0; i < a.report.gaps.size(); ++i) {
-    EXPECT_EQ(a.report.gaps[i].status, b.report.gaps[i].status);
-    EXPECT_EQ(a.report.gaps[i].reason, b.report.gaps[i].reason);
-  }
-}
+using testing::ExpectSameFill;
 
 // Gaps in several parts (markers far apart on the body), at the start and the end too.
 Trial GappedBody() {
