@@ -65,6 +65,13 @@ grep -q '"status": "skipped"' "$m" && fail "--force skipped a file: $(cat "$m")"
 "$gapfill" fill in -o out --set fusion_steepness=5 >/dev/null
 grep -q '"status": "skipped"' "$m" && fail "other options skipped a file: $(cat "$m")"
 
+# A progress line on a terminal only (script(1) gives the batch one); none in a pipe, as above.
+[ -s stderr ] && fail "a batch in a pipe printed: $(cat stderr)"
+if command -v script >/dev/null; then
+  script -qec "$gapfill fill in -o tty-out -j 1" /dev/null >tty.log 2>&1
+  grep -qE '\[#+ *\] 4/4 files, [0-9.]+ files/min, 0:00 left' tty.log || fail "no progress line on a terminal: $(cat -v tty.log)"
+fi
+
 # An input that is its own output is refused, and left as it was.
 cp ref/c.csv same.csv
 "$gapfill" fill same.csv ref/c.csv -o . >stdout 2>stderr

@@ -240,7 +240,7 @@ bool IsBatch(const Args& args) {
   JobsOption(args);  // checked before any file is read, in either case
   std::error_code ec;
   const auto out = args.get("output");
-  bool batch = args.positional.size() > 1 || (out && (fs::is_directory(*out, ec) || out->back() == '/'));
+  bool batch = args.positional.size() > 1 || (out && !out->empty() && (fs::is_directory(*out, ec) || out->back() == '/'));
   for (const std::string& p : args.positional) batch = batch || fs::is_directory(p, ec);
   if (!batch && (args.has("force") || args.has("manifest") || args.has("shard")))
     Usage("--force, --manifest and --shard are for a batch (several inputs or a folder, -o OUTDIR)");
