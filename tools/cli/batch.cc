@@ -13,6 +13,8 @@
 //   is rewritten at the end with one row per file of this run.
 // - --shard K/N takes every N-th file of the sorted list from the K-th: N runs with K = 0..N−1 (a Slurm array, GNU
 //   parallel) fill each file exactly once, with the same outputs as one run.
+// - Files are started largest first (the manifest stays sorted by file), so that one long trial does not run
+//   alone at the end.
 // - Exit status 0 when every file was filled completely (or was already), kIncomplete otherwise.
 #include <unistd.h>
 
@@ -306,9 +308,20 @@ int FillBatch(const Args& args, const FillOptions& options) {
 
   // Files at once: `jobs`; a fill's own threads share out what is left over when there are fewer files.
   const unsigned per_fill = items.empty() ? 1 : std::max<unsigned>(1, jobs / std::min<std::size_t>(jobs, items.size()));
+  // Largest files first: a long trial started last would leave the other threads idle while it runs alone.
+  std::vector<std::size_t> order(items.size());
+  std::vector<std::uintmax_t> size(items.size());
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    order[i] = i;
+    std::error_code unknown;  // a file that cannot be sized goes last and fails when read
+    size[i] = fs::file_size(items[i].input, unknown);
+    if (unknown) size[i] = 0;
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return size[a] > size[b]; });
   std::atomic<std::size_t> next{0};
   auto work = [&] {
-    for (std::size_t i; (i = next++) < items.size();) {
+    for (std::size_t n; (n = next++) < items.size();) {
+      const std::size_t i = order[n];
       const Item& item = items[i];
       const fs::path& out = outputs[i];
       Row row;
