@@ -174,6 +174,8 @@ void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, s
     a = b + 1;
   }
 
+  std::vector<std::vector<Partner>> partners_of(n);
+  std::vector<std::uint8_t> has_partners(n, 0);
   for (const Gap& g : FindGaps(input)) {
     const std::size_t m = g.marker;
     bool any_filled = false;
@@ -181,8 +183,12 @@ void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, s
       any_filled = out.state_at(f, m) == SampleState::kFilled;
     if (!any_filled) continue;
 
-    // 1. The volume and the partners.
-    const std::vector<Partner> partners = SteadiestPartners(input, m, stat_frames);
+    // 1. The volume and the partners (found once per marker, whichever of its gaps needs them first).
+    if (!has_partners[m]) {
+      partners_of[m] = SteadiestPartners(input, m, stat_frames);
+      has_partners[m] = 1;
+    }
+    const std::vector<Partner>& partners = partners_of[m];
     for (std::size_t f = g.first; f <= g.last; ++f) {
       if (out.state_at(f, m) != SampleState::kFilled) continue;
       const Eigen::Vector3d p = At(out, f, m);
