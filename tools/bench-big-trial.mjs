@@ -1,5 +1,5 @@
 #!/usr/bin/env node
-// A big trial in the page (issue 8): loads FILE through the page's file picker, fills it with each method, plays
+// A big trial in the page: loads FILE through the page's file picker, fills it with each method, plays
 // it, and reports wall time and memory for each phase. Not a test (no asserts on time); run it on a quiet machine
 // under `nice -n 19` and write the figures, with `uptime`, into docs/results.md (Robustness).
 //

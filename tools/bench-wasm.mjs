@@ -1,5 +1,5 @@
 #!/usr/bin/env node
-// The WASM speed benchmark (issue 5), one command that prints everything:
+// The WASM speed benchmark, one command that prints everything:
 //   node tools/bench-wasm.mjs [--trial FILE] [--runs N] [--no-browser]
 // On the paper's heaviest configuration (14 markers missing in two 600-frame gaps; the knock-out of
 // docs/results.md, made by the native `gapfill knockout --seed 3` so native and WASM fill the same file):

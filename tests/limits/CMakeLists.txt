@@ -1,4 +1,4 @@
-# Memory limits of the readers (issue 8): a separate executable because it replaces the global operator new and
+# Memory limits of the readers: a separate executable because it replaces the global operator new and
 # delete to measure the peak of live heap bytes while a reader runs (under ASan too: the replacement allocates
 # with malloc, which ASan still checks).
 add_executable(limits_tests alloc_limits_test.cc ${CMAKE_CURRENT_SOURCE_DIR}/../support/test_data.cc)

@@ -1,4 +1,4 @@
-// A reader never allocates more than a small multiple of the input's size, whatever the header claims (issue 8).
+// A reader never allocates more than a small multiple of the input's size, whatever the header claims.
 //
 // This executable replaces the global operator new/delete with counting versions (every allocation of the C++
 // library and of gapfill goes through them) and measures the peak of live heap bytes while a reader runs, the

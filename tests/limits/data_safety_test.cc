@@ -1,4 +1,4 @@
-// Data safety, the property of issue 8 over every file we have: read → fill (the real Fill) → write → read keeps
+// Data safety over every file we have: read → fill (the real Fill) → write → read keeps
 // every measured sample bit-identical, keeps what is not a marker sample (other point channels, labels, rate,
 // units, first frame; in a C3D every byte but the filled samples' own), never writes NaN or infinity, and a
 // writer refuses a trial it could not give back.

@@ -1,4 +1,4 @@
-// The `explain` request (issue 7, /work/explain-protocol.md) answered by the worker with the real module: the
+// The `explain` request (wasm/README.md, "Explaining a fill") answered by the worker with the real module: the
 // reply has every field of the protocol, its estimate is what a fill writes, toggled principles re-solve as the
 // subsets say, a knocked-out sample comes with its truth and error, and bad requests get clear errors.
 import assert from 'node:assert/strict';

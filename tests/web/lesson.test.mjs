@@ -1,4 +1,4 @@
-// The lesson view (web/lesson/, issue 7) with the real engine worker: the guided page on the demo trial (a
+// The lesson view (web/lesson/) with the real engine worker: the guided page on the demo trial (a
 // stretch of one marker knocked out, so the truth is known), "Explain this fill" on a trial loaded in the main
 // view, the offline single file. Each step is checked through window.gapfillLesson.state() (what the step shows
 // and how many), never through pixels; the screenshots (tests/web/screenshots/lesson-step*.png) are for people.
@@ -24,7 +24,7 @@ const env = siteAndBrowser(!skipAll);
 const lessonState = (page) => page.evaluate(() => window.gapfillLesson.state());
 
 // Waits until the lesson has answered (ready) or failed; returns its state. Marks the test skipped when the
-// engine does not answer `explain` (an engine built before issue 7).
+// engine does not answer `explain` (an engine built without it).
 async function lessonReady(page, t, timeout = 240000) {
   await page.waitForFunction(() => window.gapfillLesson && !window.gapfillLesson.state().busy
     && ['ready', 'error'].includes(window.gapfillLesson.state().status), null, { timeout });

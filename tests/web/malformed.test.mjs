@@ -1,4 +1,4 @@
-// The malformed corpus in the page (issue 8): every file of tests/fuzz/corpus/malformed dropped on the page, with
+// The malformed corpus in the page: every file of tests/fuzz/corpus/malformed dropped on the page, with
 // the real engine, gets what EXPECTED.tsv pins for the CLI. A file the CLI rejects shows exactly one error
 // message, "Could not read NAME: <the CLI's message>", and the page keeps working; a file the CLI reads (in part)
 // loads with the same frames, markers and gaps as `gapfill info --json` reports, and every note of the partial

@@ -1,4 +1,4 @@
-// gapfill-make-malformed OUTDIR: writes the corpus of deliberately malformed files (issue 8) that tests/ replays:
+// gapfill-make-malformed OUTDIR: writes the corpus of deliberately malformed files that tests/ replays:
 // truncations, flipped bytes, absurd counts, wrong text columns, non-UTF-8 labels, zero markers, one frame, all
 // samples missing, a label holding NUL. Every file starts from a small valid trial generated here and written by
 // gapfill's own writers, then is broken in one specific way, so each file tests one message. Deterministic: the

@@ -1,4 +1,4 @@
-// Explaining a gomes2021 fill (issue 7): for one missing sample of a trial, everything the filler used there, per
+// Explaining a gomes2021 fill: for one missing sample of a trial, everything the filler used there, per
 // pass direction, looked into while the real passes run (no second implementation of the method). Quantities are
 // in the trial's units, frames 0-based, markers by index. docs/algorithm.md, "Explaining a fill", gives each one
 // with its equation number and the readings chosen.
