@@ -1,8 +1,10 @@
 // Reading and writing any supported format: the one entry point the CLI, the WASM boundary and the tests use.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -27,5 +29,29 @@ std::vector<std::uint8_t> WriteTrial(const Trial& trial, FileFormat format);
 // The format that a path's extension asks for, given the trial being written: ".csv" keeps the Nexus layout for a
 // trial that came from a Nexus CSV and is a plain CSV otherwise. nullopt for an unknown extension.
 std::optional<FileFormat> OutputFormatFor(std::string_view path, const Trial& trial);
+
+// What a user can ask a trial to be written as: one entry per download button of the page. The page builds its
+// buttons from this list, so a format added here reaches it without a change to the page.
+struct ExportFormat {
+  std::string_view name;       // what a caller asks for: "c3d", "csv", "tsv", "trc"
+  std::string_view extension;  // of a file written in it, without the dot
+  std::string_view label;      // for a button or a menu: "C3D", "CSV", "TSV (Qualisys)", "TRC (OpenSim)"
+};
+const std::vector<ExportFormat>& ExportFormats();  // in the order a page shows them
+
+// The entry named `name`. Throws Error(kInvalidOptions) naming the format and the choices when there is none.
+const ExportFormat& FindExportFormat(std::string_view name);
+
+// The format an export name writes for this trial: "csv" keeps the Nexus layout for a trial read from a Nexus
+// CSV (as OutputFormatFor does for a path). Throws as FindExportFormat does.
+FileFormat ExportFileFormat(std::string_view name, const Trial& trial);
+
+// The export name that writes a trial back in the format it was read from: a batch keeps every file's format.
+std::string_view WriteBackFormat(FileFormat read_format);
+
+// The name of a written file: the loaded name's stem (after any folder) with "-filled" when the trial holds
+// filled samples, and the written format's extension: ("walk.c3d", kPlainCsv, 12) → "walk-filled.csv",
+// ("dir/run.trial.trc", kC3d, 0) → "run.trial.c3d", an empty name → "trial…".
+std::string SuggestedFileName(std::string_view loaded_name, FileFormat written, std::size_t filled_samples);
 
 }  // namespace gapfill

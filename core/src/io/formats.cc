@@ -58,6 +58,53 @@ std::optional<FileFormat> OutputFormatFor(std::string_view path, const Trial& tr
   return format;
 }
 
+const std::vector<ExportFormat>& ExportFormats() {
+  static const std::vector<ExportFormat> formats = {
+      {"c3d", "c3d", "C3D"},
+      {"csv", "csv", "CSV"},
+      {"tsv", "tsv", "TSV (Qualisys)"},
+      {"trc", "trc", "TRC (OpenSim)"},
+  };
+  return formats;
+}
+
+const ExportFormat& FindExportFormat(std::string_view name) {
+  for (const ExportFormat& f : ExportFormats())
+    if (f.name == name) return f;
+  std::string choices;
+  for (const ExportFormat& f : ExportFormats()) {
+    if (!choices.empty()) choices += &f == &ExportFormats().back() ? " or " : ", ";
+    choices += f.name;
+  }
+  throw Error(ErrorKind::kInvalidOptions, "unknown output format '" + std::string(name) + "' (use " + choices + ")");
+}
+
+FileFormat ExportFileFormat(std::string_view name, const Trial& trial) {
+  return *OutputFormatFor("out." + std::string(FindExportFormat(name).extension), trial);
+}
+
+std::string_view WriteBackFormat(FileFormat read_format) {
+  switch (read_format) {
+    case FileFormat::kC3d: return "c3d";
+    case FileFormat::kNexusCsv: return "csv";
+    case FileFormat::kQualisysTsv: return "tsv";
+    case FileFormat::kTrc: return "trc";
+    case FileFormat::kPlainCsv: return "csv";
+  }
+  return "c3d";
+}
+
+std::string SuggestedFileName(std::string_view loaded_name, FileFormat written, std::size_t filled_samples) {
+  std::string_view base = loaded_name.substr(loaded_name.find_last_of("/\\") + 1);  // npos + 1 == 0
+  if (base.empty()) base = "trial";
+  const auto dot = base.rfind('.');
+  const std::string_view stem = dot != std::string_view::npos && dot > 0 ? base.substr(0, dot) : base;
+  std::string_view ext;
+  for (const ExportFormat& f : ExportFormats())
+    if (f.name == WriteBackFormat(written)) ext = f.extension;
+  return std::string(stem) + (filled_samples > 0 ? "-filled." : ".") + std::string(ext);
+}
+
 Trial ReadTrial(ByteSpan bytes) {
   if (bytes.size == 0) throw Error(ErrorKind::kInvalidInput, "the file is empty");
   const auto format = DetectFormat(bytes);
