@@ -18,7 +18,7 @@ add_compile_options(-fexceptions)
 # emcc's JS optimiser (every link at -O1 and above) needs acorn from Debian's node modules.
 set_property(DIRECTORY PROPERTY RULE_LAUNCH_LINK "${CMAKE_COMMAND} -E env NODE_PATH=/usr/share/nodejs")
 
-add_library(gapfill_bindings OBJECT bindings.cc)
+add_library(gapfill_bindings OBJECT bindings.cc conversions.cc)  # registration; the value conversions
 target_link_libraries(gapfill_bindings PRIVATE gapfill_core)
 target_compile_definitions(gapfill_bindings PRIVATE GAPFILL_VERSION="${PROJECT_VERSION}")
 target_compile_options(gapfill_bindings PRIVATE -Wall -Wextra)

@@ -1,6 +1,6 @@
 // The messages between a page and a gapfill worker, in one place: every request, and the replies it can get.
-// Implements /work/protocol-sketch.md as agreed with the page; additions are marked "(added)" and listed in
-// wasm/README.md. Plain data only: no functions or class instances cross, and bulk arrays cross as transferables.
+// wasm/README.md explains the fields in prose. Plain data only: no functions or class instances cross, and bulk
+// arrays cross as transferables.
 //
 // Rules that hold for every request:
 //  - A request is {type, id, ...}; every reply carries the `id` of its request (`init` may omit it).
@@ -13,57 +13,56 @@
 //
 // Layouts (as core's trial.h): points are frames × markers × 3 in the trial's units, index
 // ((f * markers) + m) * 3 + axis, NaN where a sample is missing; states are frames × markers,
-// 0 measured, 1 missing, 2 filled. Gaps are {marker (index), label (added), first, last} with 0-based inclusive
+// 0 measured, 1 missing, 2 filled. Gaps are {marker (index), label, first, last} with 0-based inclusive
 // frame indices, ordered by marker then first frame.
 
 /** Request types. */
 export const Request = Object.freeze({
   /** {type:'init'[, id]} → Reply.READY */
   INIT: 'init',
-  /** {type:'load', id, name, bytes: ArrayBuffer|Uint8Array[, float64: bool (added)]} → Reply.LOADED */
+  /** {type:'load', id, name, bytes: ArrayBuffer|Uint8Array[, float64: bool]} → Reply.LOADED */
   LOAD: 'load',
   /**
-   * {type:'fill', id, options:{method, ...any FillOptions field by name}[, from:'loaded'|'current' (added),
-   *  float64 (added)]} → zero or more Reply.PROGRESS, then Reply.FILLED. `from` (default 'loaded'): fill the trial as
+   * {type:'fill', id, options:{method, ...any FillOptions field by name}[, from:'loaded'|'current',
+   *  float64]} → zero or more Reply.PROGRESS, then Reply.FILLED. `from` (default 'loaded'): fill the trial as
    * loaded (or as knocked out), or fill again what the last fill left missing. The worker then holds the result.
    */
   FILL: 'fill',
   /** {type:'undo', id[, float64]} → Reply.LOADED for the trial as loaded (fills and knock-outs dropped). */
   UNDO: 'undo',
-  /** {type:'export', id, format:'c3d'|'csv'|'trc'|'tsv'} → Reply.EXPORTED, of the latest result. */
+  /** {type:'export', id, format: a name of ready.formats} → Reply.EXPORTED, of the latest result. */
   EXPORT: 'export',
   /**
    * {type:'evaluate', id, spec:{lengths:[frames], markers:[count], where:'middle'|'edge', combos, seed,
-   *  methods:[names], options:{...} (added: FillOptions applied to every method)}}
+   *  methods:[names], options:{...} (FillOptions applied to every method)}}
    * → zero or more Reply.PROGRESS, then Reply.EVALUATED. Runs on the trial as loaded; the held trial is unchanged.
    */
   EVALUATE: 'evaluate',
-  /** (added) {type:'knockout', id, spec:{length, markers, where, seed}[, float64]} → Reply.KNOCKED_OUT. */
+  /** {type:'knockout', id, spec:{length, markers, where, seed}[, float64]} → Reply.KNOCKED_OUT. */
   KNOCKOUT: 'knockout',
-  /** (added) {type:'metrics', id} → Reply.MEASURED: the latest fill against the trial as loaded, after a knockout. */
+  /** {type:'metrics', id} → Reply.MEASURED: the latest fill against the trial as loaded, after a knockout. */
   METRICS: 'metrics',
   /**
-   * (added, issue 7) {type:'explain', id, marker, frame, options:{method:'gomes2021', ...FillOptions fields},
+   * {type:'explain', id, marker, frame, options:{method:'gomes2021', ...FillOptions fields},
    *  principles:{p1, p2, p3} (default all)} → Reply.EXPLAINED: the gomes2021 fill of the trial as loaded (or as
-   * knocked out, then with the truth) looked into at one missing sample. Fields: /work/explain-protocol.md and
-   * wasm/README.md; an error 'invalid options' when the sample is not missing or not filled.
+   * knocked out, then with the truth) looked into at one missing sample (fields: wasm/README.md); an error 'invalid options' when the sample is not missing or not filled.
    */
   EXPLAIN: 'explain',
   /**
-   * (added, split fills) {type:'passesNeeded', id, options} → Reply.PASS_PLAN: which gomes2021 passes a fill of the
+   * (split fills) {type:'passesNeeded', id, options} → Reply.PASS_PLAN: which gomes2021 passes a fill of the
    * trial as loaded (or knocked out) with these options runs, and the parts each pass can be run in. Plans the
    * split fill (the auxiliary markers), which the worker keeps for its fillPass requests with the same options.
    */
   PASSES_NEEDED: 'passesNeeded',
   /**
-   * (added, split fills) {type:'fillPass', id, options, direction:'forward'|'backward'[, parts: [part index, …]]}
+   * (split fills) {type:'fillPass', id, options, direction:'forward'|'backward'[, parts: [part index, …]]}
    * → zero or more Reply.PROGRESS, then Reply.PASSED. Runs one pass of gomes2021 on the trial as loaded over the
    * parts listed (of the passPlan; absent or null: all of them, the whole pass); the held trial is unchanged.
    * Workers that hold the same trial run different passes, or different parts of a pass, at the same time.
    */
   FILL_PASS: 'fillPass',
   /**
-   * (added, split fills) {type:'fuse', id, options, passes: [<a 'passed' reply>, …][, float64]}, or with
+   * (split fills) {type:'fuse', id, options, passes: [<a 'passed' reply>, …][, float64]}, or with
    * forward: <a whole pass>|null, backward: ...|null in place of passes → zero or more Reply.PROGRESS, then
    * Reply.FILLED, exactly what `fill` with these options answers (bit for bit). Each marker a needed pass serves
    * must be covered by exactly one pass of that direction; a pass not needed may be left out. The worker then holds
@@ -78,13 +77,15 @@ export const Reply = Object.freeze({
   /**
    * {type:'ready', id, version, methods:[{name, description, fillsEdges}],
    *  options:[{name, type:'int'|'double'|'bool'|'string'|'unsigned', methods, description, default (typed),
-   *            defaultText (added)}], exportFormats (added), hasEvaluation (added)}
+   *            defaultText}], formats:[{name, extension, label}] (core's export formats, formats.h: the page's
+   *  download buttons), exportFormats:[name] (the same names), hasEvaluation}
    */
   READY: 'ready',
   /**
    * {type:'loaded', id, summary:{name, format, variant, markers:[labels], fileLabels, otherPoints:[{label, kind}],
-   *  frames, declaredFrames (added), firstFrame, rate, units, analogChannels, analogRate, missingFraction, notes},
-   *  points: Float32Array, states: Uint8Array, gaps[, points64: Float64Array (added, when asked)]}
+   *  frames, declaredFrames, firstFrame, rate, units, analogChannels, analogRate, missingFraction, notes,
+   *  writeBack (the export format name that writes the file back in its own format)},
+   *  points: Float32Array, states: Uint8Array, gaps[, points64: Float64Array (when asked)]}
    */
   LOADED: 'loaded',
   /** {type:'progress', id, fraction: 0..1, stage}; during a fill at least every 100 ms (core's methods permitting). */
@@ -95,40 +96,43 @@ export const Reply = Object.freeze({
    *  estimatedErrorMm (null when the method gives none)}], samplesMissing, samplesFilled, cancelled, seconds, notes}}
    */
   FILLED: 'filled',
-  /** {type:'exported', id, format (as asked), bytes: Uint8Array, suggestedName, writtenFormat (added: core's name)} */
+  /**
+   * {type:'exported', id, format (as asked), bytes: Uint8Array, suggestedName (core's: "walk-filled.csv"),
+   *  writtenFormat (core's name of what was written, e.g. 'nexus-csv' for a Nexus CSV asked for as 'csv')}
+   */
   EXPORTED: 'exported',
   /**
-   * {type:'evaluated', id, rows:[{method, length, markers, combo, rmseMarkerMm, rmsePoseMm, maxErrorMm (added),
-   *  unfilled, seconds}], summary:[{method, n (added), mean, median, sd, iqr, min, max}] (of rmseMarkerMm)}
+   * {type:'evaluated', id, rows:[{method, length, markers, combo, rmseMarkerMm, rmsePoseMm, maxErrorMm,
+   *  unfilled, seconds}], summary:[{method, n, mean, median, sd, iqr, min, max}] (of rmseMarkerMm)}
    */
   EVALUATED: 'evaluated',
-  /** (added) {type:'knockedOut', id, points, states, gaps, mask: Uint8Array (frames × markers, 1 = removed), markers} */
+  /** {type:'knockedOut', id, points, states, gaps, mask: Uint8Array (frames × markers, 1 = removed), markers} */
   KNOCKED_OUT: 'knockedOut',
-  /** (added) {type:'measured', id, rmsePoseMm, rmseMarkerMm, maxErrorMm, samples, unfilledSamples} */
+  /** {type:'measured', id, rmsePoseMm, rmseMarkerMm, maxErrorMm, samples, unfilledSamples} */
   MEASURED: 'measured',
   /**
-   * (added, issue 7) {type:'explained', id, marker, label, frame, gap:{first, last}, truth, auxiliary:[{marker,
+   * {type:'explained', id, marker, label, frame, gap:{first, last}, truth, auxiliary:[{marker,
    *  label, mean, sd}], forward: Direction|null, backward: Direction|null, fusion:{frames, weightBackward, forward,
-   *  backward, fused}, estimate, errorMm}; Direction = {reconstruction:[{marker, label, position, joint (added),
-   *  mean, sd, distance, projection, residualP1, residualP3}], reconstructionSet (added), condition2 (added),
+   *  backward, fused}, estimate, errorMm}; Direction = {reconstruction:[{marker, label, position, joint,
+   *  mean, sd, distance, projection, residualP1, residualP3}], reconstructionSet, condition2,
    *  donor:{marker, label, velocity, ratioMean, ratioSd, predicted, scale, residualP2}|null, ukf, iterates,
-   *  estimate, joint:[{marker, label}], cost:{initial, final}, kalmanOnly (added), secondStart (added:
+   *  estimate, joint:[{marker, label}], cost:{initial, final}, kalmanOnly, secondStart (
    *  null|'tried'|'won'), subsets:{'123', '12', '13', '23', '1', '2', '3'}, resolved}. Points are [x, y, z].
    */
   EXPLAINED: 'explained',
   /**
-   * (added) {type:'passPlan', id, forward: bool, backward: bool, parts: [{markers: [marker index, …], samples}]}:
+   * {type:'passPlan', id, forward: bool, backward: bool, parts: [{markers: [marker index, …], samples}]}:
    * the parts of each pass (markers whose estimates depend only on each other; samples: their gap samples).
    */
   PASS_PLAN: 'passPlan',
   /**
-   * (added) {type:'passed', id, direction, frames, markers, fingerprint (16 hex digits, of the trial and options),
+   * {type:'passed', id, direction, frames, markers, fingerprint (16 hex digits, of the trial and options),
    *  covers: Uint32Array (the markers whose estimates these are: the parts run), samples: Uint32Array (sample indices f * markers + m, ascending: only samples inside gaps), xyz: Float64Array
    *  (3 per sample, the pass's own estimate in the trial's units), cancelled, seconds, problems, iterations (frame
    *  problems solved, solver iterations)}. Send it as it is to `fuse`.
    */
   PASSED: 'passed',
-  /** {type:'error', id, request (added: the request type), kind: ErrorKind, message} */
+  /** {type:'error', id, request (the request type), kind: ErrorKind, message} */
   ERROR: 'error',
 });
 
@@ -155,9 +159,6 @@ export const REPLIES = Object.freeze({
   [Request.FILL_PASS]: [Reply.PROGRESS, Reply.PASSED, Reply.ERROR],
   [Request.FUSE]: [Reply.PROGRESS, Reply.FILLED, Reply.ERROR],
 });
-
-/** Formats an `export` request may name, and the extension of the suggested file name. */
-export const EXPORT_FORMATS = Object.freeze({ c3d: 'c3d', csv: 'csv', tsv: 'tsv', trc: 'trc' });
 
 /** The longest a fill or evaluation may go without a progress reply, in ms. */
 export const PROGRESS_INTERVAL_MS = 100;

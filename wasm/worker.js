@@ -5,7 +5,7 @@
 //
 // Started as a module worker, this file is its own entry and imports ./gapfill_core.mjs next to it:
 //   new Worker(new URL('./worker.js', import.meta.url), {type: 'module'})
-import { ErrorKind, EXPORT_FORMATS, Reply, Request, transferablesOf } from './protocol.js';
+import { ErrorKind, Reply, Request, transferablesOf } from './protocol.js';
 
 function errorReply(request, kind, message) {
   return { type: Reply.ERROR, id: request.id, request: request.type, kind, message };
@@ -33,14 +33,6 @@ function bytesOf(request) {
   return null;
 }
 
-/** The name an exported file should get: "walk.c3d" → "walk-filled.csv" (no "-filled" when nothing was filled). */
-export function suggestedName(loadedName, format, filledSamples) {
-  const base = String(loadedName || 'trial').replace(/^.*[\\/]/, '');
-  const dot = base.lastIndexOf('.');
-  const stem = dot > 0 ? base.slice(0, dot) : base;
-  return `${stem}${filledSamples > 0 ? '-filled' : ''}.${EXPORT_FORMATS[format]}`;
-}
-
 export function init(core, request) {
   return {
     type: Reply.READY,
@@ -48,7 +40,8 @@ export function init(core, request) {
     version: core.version(),
     methods: core.methods(),
     options: core.options(),
-    exportFormats: Object.keys(EXPORT_FORMATS),
+    formats: core.exportFormats(),
+    exportFormats: core.exportFormats().map((f) => f.name),
     hasEvaluation: core.hasEvaluation,
   };
 }
@@ -74,19 +67,15 @@ export function undo(core, request) {
 }
 
 export function exportTrial(core, request) {
-  const format = request.format;
-  if (!Object.hasOwn(EXPORT_FORMATS, format))
-    return errorReply(request, ErrorKind.INVALID_OPTIONS,
-                      `unknown output format '${format}' (use ${Object.keys(EXPORT_FORMATS).join(', ')})`);
-  const result = core.write(format);
+  const result = core.write(String(request.format));
   if (result.error) return reply(request, Reply.EXPORTED, result);
   return {
     type: Reply.EXPORTED,
     id: request.id,
-    format,
+    format: request.format,
     writtenFormat: result.format,
     bytes: result.bytes,
-    suggestedName: suggestedName(result.name, format, result.filledSamples),
+    suggestedName: result.suggestedName,
   };
 }
 
@@ -103,7 +92,7 @@ export function metrics(core, request) {
   return reply(request, Reply.MEASURED, core.metrics());
 }
 
-/** Explains the fill at one missing sample of the trial as loaded or knocked out (/work/explain-protocol.md). */
+/** Explains the fill at one missing sample of the trial as loaded or knocked out. */
 export function explain(core, request) {
   return reply(request, Reply.EXPLAINED,
                core.explain(request.marker, request.frame, request.options ?? {}, request.principles ?? {}));

@@ -8,7 +8,7 @@ import { test } from 'node:test';
 import vm from 'node:vm';
 
 import { ErrorKind, Reply, Request, transferablesOf } from '../../wasm/protocol.js';
-import { handle, serve, suggestedName } from '../../wasm/worker.js';
+import { handle, serve } from '../../wasm/worker.js';
 import { dist, loadCore, notBuiltYet, runRequest, skipWithoutShared, sharedFile, straightLinePoint, straightLinesCsv } from './support.mjs';
 
 const core = await loadCore();
@@ -24,6 +24,8 @@ test('init answers ready with version, methods, options and the export formats',
   assert.deepEqual(final.methods, core.methods());
   assert.deepEqual(final.options, core.options());
   assert.deepEqual(final.exportFormats, ['c3d', 'csv', 'tsv', 'trc']);
+  assert.deepEqual(final.formats, [{ name: 'c3d', extension: 'c3d', label: 'C3D' }, { name: 'csv', extension: 'csv', label: 'CSV' },
+                                   { name: 'tsv', extension: 'tsv', label: 'TSV (Qualisys)' }, { name: 'trc', extension: 'trc', label: 'TRC (OpenSim)' }]);
   assert.equal(typeof final.hasEvaluation, 'boolean');
 });
 
@@ -72,7 +74,7 @@ test('fill rejects an unknown "from" and bad options as invalid options', () => 
 
 test('export names the formats it knows when asked for another', () => {
   assert.equal(run({ type: Request.EXPORT, id: 23, format: 'xlsx' }).final.message,
-               "unknown output format 'xlsx' (use c3d, csv, tsv, trc)");
+               "unknown output format 'xlsx' (use c3d, csv, tsv or trc)");
 });
 
 test('evaluate answers evaluated, or says that evaluation is not built yet', () => {
@@ -88,12 +90,6 @@ test('explain without a sample answers an error (tests/wasm/explain.test.mjs has
   const r = handle(core, { type: 'frobnicate', id: 26 });
   assert.deepEqual(r, { type: Reply.ERROR, id: 26, request: 'frobnicate', kind: ErrorKind.INTERNAL,
                         message: "unknown request type 'frobnicate'" });
-});
-
-test('suggestedName keeps the stem and marks filled exports', () => {
-  assert.equal(suggestedName('walk.c3d', 'csv', 12), 'walk-filled.csv');
-  assert.equal(suggestedName('dir/run.trial.trc', 'c3d', 0), 'run.trial.c3d');
-  assert.equal(suggestedName('', 'trc', 1), 'trial-filled.trc');
 });
 
 test('serve answers in order, waits for the core, and transfers typed arrays', async () => {
