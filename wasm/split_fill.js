@@ -1,12 +1,12 @@
 // Split fills over several engines (workers): gomes2021's two passes, and the parts of each pass (core
 // split_fill.h), run at the same time in different workers and fused in the first one, which gives exactly what
-// one 'fill' gives, bit for bit. Plain ES module, no Node or DOM API: the page's bridge (web/bridge.js) and Node
+// one 'fill' gives, bit for bit. Plain ES module, no Node or DOM API: the page's engine (web/engine.js) and Node
 // (wasm/node_worker.mjs, the benchmark) use it alike.
 //
 //   const filled = await splitFill([engineA, engineB], { method: 'gomes2021' }, { float64: true, onProgress });
 //
 // An engine is anything with request(message, {onProgress, transfer}) → Promise<reply> that speaks protocol.js to
-// a worker holding the trial (node_worker.mjs's client, the page's WorkerBridge); all must hold the same trial
+// a worker holding the trial (node_worker.mjs's client, the page's EngineWorker); all must hold the same trial
 // (the fusion refuses passes of another one). An error reply is returned as it is; a rejected request (a worker
 // killed or cancelled) rejects, once every engine has finished the job it was running.
 //

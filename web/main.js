@@ -1,12 +1,15 @@
-// Wiring of the page: files in, the engine bridge, the views, fill / undo / validate, downloads, keyboard.
+// Wiring of the page: the views, the engine (engine.js), playback (playback.js), the file list and batch
+// (files.js), fill / undo / validate and downloads, each a few lines that connect a control to a module.
 // All state a test or a person may want to inspect is in window.gapfill.state (plain data, no DOM).
-import { WorkerBridge, CancelledError } from './bridge.js';
+import { Engine, CancelledError } from './engine.js';
 import { Messages } from './messages.js';
 import { createViewer, guessUpAxis, UNIT_TO_M } from './viewer.js';
 import { createTimeline } from './timeline.js';
 import { createPlot } from './plot.js';
 import { installFileInput } from './drop.js';
-import { filledName, sameFormat, saveBytes, zipFiles } from './download.js';
+import { saveBytes, zipFiles } from './download.js';
+import { renderFileList, fillAll, batchSummary } from './files.js';
+import { createPlayback } from './playback.js';
 import { renderReport, renderEvaluation, renderOptions, readOptions } from './panels.js';
 import { createLesson, sampleToExplain } from './lesson/lesson.js';
 
@@ -68,8 +71,20 @@ timeline.onPick = (m, f, gap) => {
 };
 const plot = createPlot($('plot'), colours);
 
+// --- playback (playback.js) -----------------------------------------------------------------------------------
+const playback = createPlayback({
+  state,
+  elements: { play: $('play'), back: $('step-back'), forward: $('step-forward'), scrub: $('scrub'), speed: $('speed'), readout: $('frame-readout') },
+  onFrame(frame) {
+    if (viewer.ok) viewer.setFrame(frame);
+    timeline.setFrame(frame);
+    plot.setFrame(frame);
+  },
+});
+const { setFrame, play, stop } = playback;
+
 // --- engine ----------------------------------------------------------------------------------------------------
-const bridge = new WorkerBridge(createEngineWorker, {
+const bridge = new Engine(createEngineWorker, {
   onRestart(ready, loaded) {
     state.restarts = bridge.restarts;
     if (loaded && state.source === 'engine') applyLoaded(loaded, { keepView: true });
@@ -98,6 +113,7 @@ bridge.start().then((ready) => {
   state.engine = 'ready';
   state.ready = ready;
   setupMethods(ready);
+  setupDownloads(ready);
   $('version-line').textContent = `gapfill ${ready.version || ''} · method of Gomes, Guimarães & Silva (2021)`;
   refreshButtons();
 }).catch((e) => {
@@ -148,24 +164,7 @@ async function openFile(index) {
 }
 
 function renderFiles() {
-  const ul = $('file-list');
-  ul.replaceChildren();
-  if (!state.files.length) {
-    ul.append(Object.assign(document.createElement('li'), { className: 'muted', textContent: 'No files yet.' }));
-  }
-  state.files.forEach((f, i) => {
-    const li = document.createElement('li');
-    li.className = i === state.current ? 'current' : '';
-    li.title = f.error || f.name;
-    const name = Object.assign(document.createElement('span'), { className: 'name', textContent: f.name });
-    const st = Object.assign(document.createElement('span'), {
-      className: `status ${f.status === 'error' ? 'error' : f.result ? 'done' : ''}`,
-      textContent: f.result ? 'filled' : f.status,
-    });
-    li.append(name, st);
-    li.addEventListener('click', () => { if (i !== state.current) openFile(i); });
-    ul.append(li);
-  });
+  renderFileList($('file-list'), state.files, state.current, (i) => { if (i !== state.current) openFile(i); });
 }
 
 // Shows a 'loaded' (or 'filled') reply: the arrays, the summary, the gap overview.
@@ -243,75 +242,12 @@ function selectMarker(m, { reveal = false } = {}) {
   $('plot-title').textContent = m >= 0 && state.labels[m] ? `Trajectory of ${state.labels[m]}` : 'Trajectory';
 }
 
-// --- playback --------------------------------------------------------------------------------------------------
-function setFrame(f) {
-  if (!state.frames) return;
-  const frame = Math.max(0, Math.min(state.frames - 1, Math.round(f)));
-  state.frame = frame;
-  $('scrub').value = String(frame);
-  const s = state.summary;
-  const t = frame / (s.rate || 1);
-  $('frame-readout').textContent = `frame ${frame + (s.firstFrame || 0)} (${frame + 1}/${s.frames}) · ${t.toFixed(3)} s`;
-  if (viewer.ok) viewer.setFrame(frame);
-  timeline.setFrame(frame);
-  plot.setFrame(frame);
-}
-
-let lastTick = 0, carry = 0;
-function tick(now) {
-  if (!state.playing) return;
-  const dt = lastTick ? now - lastTick : 0;
-  lastTick = now;
-  const t0 = performance.now();
-  carry += (dt / 1000) * (state.summary.rate || 100) * state.speed;
-  const adv = Math.floor(carry);
-  carry -= adv;
-  if (adv > 0) setFrame((state.frame + adv) % state.frames);
-  const work = performance.now() - t0;
-  state.playback.frames++;
-  state.playback.totalMs += work;
-  state.playback.maxMs = Math.max(state.playback.maxMs, work);
-  requestAnimationFrame(tick);
-}
-function play() {
-  if (!state.frames || state.playing) return;
-  state.playing = true;
-  lastTick = 0; carry = 0;
-  $('play').textContent = '❚❚';
-  requestAnimationFrame(tick);
-}
-function stop() {
-  state.playing = false;
-  $('play').textContent = '▶';
-}
-function togglePlay() { if (state.playing) stop(); else play(); }
-
-$('play').addEventListener('click', togglePlay);
-$('step-back').addEventListener('click', () => { stop(); setFrame(state.frame - 1); });
-$('step-forward').addEventListener('click', () => { stop(); setFrame(state.frame + 1); });
-$('scrub').addEventListener('input', (e) => { stop(); setFrame(Number(e.target.value)); });
-$('speed').addEventListener('change', (e) => { state.speed = Number(e.target.value); });
 $('up-axis').addEventListener('change', (e) => { state.upAxis = e.target.value; if (viewer.ok) viewer.setUpAxis(state.upAxis); });
 $('follow-toggle').addEventListener('change', (e) => { if (viewer.ok) viewer.setFollow(e.target.checked); });
 $('trail-toggle').addEventListener('change', (e) => { state.trail = e.target.checked; if (viewer.ok) viewer.setTrail(state.trail); });
 $('reset-view').addEventListener('click', () => { if (viewer.ok) viewer.resetView(); });
 $('gap-sort').addEventListener('change', (e) => timeline.setSort(e.target.value));
 $('plot-whole').addEventListener('click', () => plot.setRange(null));
-
-// Keyboard: space plays/pauses, ←/→ step one frame (Shift: ten), Home/End jump to the ends. Not while typing.
-window.addEventListener('keydown', (e) => {
-  const t = e.target;
-  const typing = t && (t.tagName === 'INPUT' && t.type !== 'range' && t.type !== 'checkbox' || t.tagName === 'SELECT' || t.tagName === 'TEXTAREA');
-  if (typing || e.ctrlKey || e.metaKey || e.altKey || !state.frames) return;
-  // Space on a focused button, checkbox or section heading activates it, as everywhere else.
-  const activates = t && (t.tagName === 'BUTTON' || t.tagName === 'SUMMARY' || t.type === 'checkbox' || t.classList?.contains('button'));
-  const step = e.shiftKey ? 10 : 1;
-  if (e.key === ' ' || e.code === 'Space') { if (!activates) { e.preventDefault(); togglePlay(); } }
-  else if (e.key === 'ArrowRight') { e.preventDefault(); stop(); setFrame(state.frame + step); }
-  else if (e.key === 'ArrowLeft') { e.preventDefault(); stop(); setFrame(state.frame - step); }
-  else if (e.key === 'Home') { e.preventDefault(); stop(); setFrame(0); }
-  else if (e.key === 'End') { e.preventDefault(); stop(); setFrame(state.frames - 1); }
-});
 
 // --- fill ------------------------------------------------------------------------------------------------------
 function setupMethods(ready) {
@@ -406,9 +342,18 @@ $('undo-button').addEventListener('click', runUndo);
 $('cancel-button').addEventListener('click', () => { bridge.cancel(); });
 
 // --- downloads -------------------------------------------------------------------------------------------------
+// One button per export format of the engine (core's formats.h), so a format added there appears here as is.
+function setupDownloads(ready) {
+  $('download-buttons').replaceChildren(...(ready.formats || []).map((f) => {
+    const b = Object.assign(document.createElement('button'), { type: 'button', id: `download-${f.name}`, textContent: f.label, disabled: true });
+    b.addEventListener('click', () => download(f.name));
+    return b;
+  }));
+}
+
 async function exportCurrent(format) {
   const reply = await bridge.exportAs(format);
-  return { name: filledName(state.summary.name, format), bytes: reply.bytes, format };
+  return { name: reply.suggestedName, bytes: reply.bytes, format, writtenFormat: reply.writtenFormat };
 }
 
 async function download(format) {
@@ -418,59 +363,47 @@ async function download(format) {
   try {
     const out = await exportCurrent(format);
     saveBytes(out.bytes, out.name);
-    state.downloads.push({ name: out.name, size: out.bytes.byteLength, format });
+    state.downloads.push({ name: out.name, size: out.bytes.byteLength, format, writtenFormat: out.writtenFormat });
   } catch (e) {
-    messages.fromError(`Could not write ${format.toUpperCase()} for`, state.summary.name, e);
+    messages.fromError(`Could not write ${format.toUpperCase()} for`, state.summary.name, e, { writing: true });
   } finally {
     state.busy = null;
     refreshButtons();
   }
 }
-for (const f of ['c3d', 'csv', 'trc']) $(`download-${f}`).addEventListener('click', () => download(f));
 
-// Batch: every file is loaded, filled with the current options and written back in its own format.
+// Batch (files.js): the file on screen goes last, so the engine still holds its fill afterwards and the views show
+// it filled, as the file list says.
 async function batchFill() {
   if (state.busy || state.engine !== 'ready' || !state.files.length) return;
   stop();
   state.busy = 'batch';
   refreshButtons();
   showProgress(true);
-  const options = fillOptions();
-  let done = 0, failed = 0;
+  const shown = state.current;
+  let outcome = null;
   try {
-    for (let i = 0; i < state.files.length; i++) {
-      const entry = state.files[i];
-      const part = (f, stage) => setProgress((i + f) / state.files.length, `${entry.name}: ${stage || ''}`);
-      try {
-        part(0, 'reading');
-        const loaded = await bridge.load(entry.name, await entry.file.arrayBuffer());
-        part(0, 'filling');
-        await bridge.fill(options, part);
-        const format = sameFormat(loaded.summary.format);
-        const reply = await bridge.exportAs(format);
-        entry.result = { name: filledName(entry.name, format), bytes: reply.bytes, format };
-        entry.status = 'filled';
-        done++;
-      } catch (e) {
-        if (e instanceof CancelledError) throw e;
-        entry.status = 'error';
-        entry.error = e.message;
-        failed++;
-        messages.fromError('Could not fill', entry.name, e);
-      }
-      renderFiles();
-    }
-    messages.info('Batch finished:', `${done} filled${failed ? `, ${failed} failed` : ''}. Use “Download all” for the results.`);
+    outcome = await fillAll({
+      engine: bridge, files: state.files, shown, options: fillOptions(), messages,
+      onProgress: setProgress, onFile: renderFiles,
+    });
+    messages.info('Batch finished:', batchSummary(outcome));
   } catch (e) {
-    if (e instanceof CancelledError) messages.info('Batch cancelled.', `${done} files were filled before.`);
+    if (!(e instanceof CancelledError)) throw e;
+    messages.info('Batch cancelled.', `${e.done ?? 0} files were filled before.`);
   } finally {
     state.busy = null;
     showProgress(false);
-    // The worker now holds the last file of the batch: show the one that was on screen again.
-    const back = state.current;
     renderFiles();
     refreshButtons();
-    if (back >= 0) { state.current = -1; await openFile(back); }
+    if (outcome && outcome.shown) {
+      applyLoaded(outcome.shown.loaded, { keepView: true });
+      applyFilled(outcome.shown.filled);
+    } else if (shown >= 0) {
+      // The engine holds another file: load the one on screen again.
+      state.current = -1;
+      await openFile(shown);
+    }
   }
 }
 $('batch-fill').addEventListener('click', batchFill);
@@ -562,7 +495,7 @@ function refreshButtons() {
   const idle = !state.busy;
   $('fill-button').disabled = !(engine && idle && state.gaps.length);
   $('undo-button').disabled = !(engine && idle && state.filled);
-  for (const f of ['c3d', 'csv', 'trc']) $(`download-${f}`).disabled = !(engine && idle);
+  for (const b of $('download-buttons').querySelectorAll('button')) b.disabled = !(engine && idle);
   const canEvaluate = !state.ready || state.ready.hasEvaluation !== false;
   $('evaluate-button').disabled = !(engine && idle && canEvaluate);
   $('evaluate-button').title = canEvaluate ? '' : 'This build of the engine has no knock-out evaluation yet.';

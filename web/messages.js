@@ -8,13 +8,21 @@ const HINTS = {
   internal: 'This is a fault in gapfill, not in your file. The engine was restarted; please try again.',
 };
 
+// Writing fails for other reasons than reading: a trial that a format cannot hold, not a file the page cannot read.
+const WRITE_HINTS = {
+  unsupported: 'This format cannot hold this trial; choose another format (C3D keeps everything the file had).',
+  'invalid input': 'This format cannot hold this trial; choose another format (C3D keeps everything the file had).',
+};
+
 // Turns a worker error reply into a sentence: "Could not read walk01.c3d: <core message>." plus what to do.
-export function describeError(action, fileName, error) {
+// `writing`: the action wrote a file, so the hints about reading files do not apply.
+export function describeError(action, fileName, error, { writing = false } = {}) {
   const kind = error && error.kind ? error.kind : 'internal';
   let core = error && error.message ? String(error.message) : String(error);
   if (core && !/[.!?)]$/.test(core)) core += '.';
   const where = fileName ? ` ${fileName}` : '';
-  return { what: `${action}${where}`, detail: core, hint: HINTS[kind] || HINTS.internal, kind };
+  const hint = (writing && WRITE_HINTS[kind]) || HINTS[kind] || HINTS.internal;
+  return { what: `${action}${where}`, detail: core, hint, kind };
 }
 
 export class Messages {
@@ -63,8 +71,8 @@ export class Messages {
   info(what, detail = '', timeoutMs = 6000) { return this.show('info', what, detail, '', { timeoutMs }); }
 
   // Shows a worker error reply (or any thrown value) for an action on a file.
-  fromError(action, fileName, error) {
-    const d = describeError(action, fileName, error);
+  fromError(action, fileName, error, how = {}) {
+    const d = describeError(action, fileName, error, how);
     return this.error(`${d.what}:`, d.detail, d.hint, d.kind);
   }
 

@@ -117,7 +117,7 @@ test('drop a C3D, see markers and gaps, fill without blocking the page, download
   await shot(page, 'engine-filled');
 
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download-c3d')]);
-  assert.equal(download.suggestedFilename(), file.name.replace(/\.c3d$/i, '.filled.c3d'));
+  assert.equal(download.suggestedFilename(), file.name.replace(/\.c3d$/i, '-filled.c3d'));  // the engine's name
   const saved = path.join(fs.mkdtempSync(path.join(os.tmpdir(), 'gapfill-web-')), download.suggestedFilename());
   await download.saveAs(saved);
   const back = nativeInfo(t, saved);
@@ -174,7 +174,7 @@ test('validate on this trial gives the RMSE table per method', { skip: noEngine 
   const opened = await pageWithTrial(t);
   if (!opened) return;
   const { page, context } = opened;
-  if (!(await page.evaluate(() => window.gapfill.state.ready.hasEvaluation))) { await context.close(); t.skip('the engine was built without knockout/metrics (core issue 4)'); return; }
+  if (!(await page.evaluate(() => window.gapfill.state.ready.hasEvaluation))) { await context.close(); t.skip('the engine was built without knockout/metrics'); return; }
   await page.click('#validate-section > summary');
   await page.fill('#eval-lengths', '20');
   await page.fill('#eval-markers', '1');
@@ -217,7 +217,7 @@ test('several files: a list to pick from, a batch fill, and one zip of all resul
   const zipPath = path.join(dir, 'r.zip');
   await download.saveAs(zipPath);
   const entries = unzipSync(fs.readFileSync(zipPath));
-  assert.deepEqual(Object.keys(entries).sort(), names.map((n) => path.basename(n).replace(/\.c3d$/, '.filled.c3d')).sort());
+  assert.deepEqual(Object.keys(entries).sort(), names.map((n) => path.basename(n).replace(/\.c3d$/, '-filled.c3d')).sort());
   for (const [name, bytes] of Object.entries(entries)) {
     fs.writeFileSync(path.join(dir, name), bytes);
     const info = nativeInfo(t, path.join(dir, name));

@@ -177,7 +177,7 @@ test('the error shown matches gapfill eval for that sample, and the RMSE shown m
   assert.equal(st.gapRmseText, `${measured.rmseMarkerMm.toFixed(2)} mm`);
   // The fill the lesson's worker holds, written as C3D, against the demo trial over this one sample.
   const b64 = await page.evaluate(async () => {
-    const r = await window.gapfillLesson.bridge.exportAs('c3d');
+    const r = await window.gapfillLesson.bridge.request({ type: 'export', format: 'c3d' });
     let s = '';
     for (let i = 0; i < r.bytes.length; i += 0x8000) s += String.fromCharCode(...r.bytes.subarray(i, i + 0x8000));
     return btoa(s);

@@ -59,7 +59,7 @@ test('opened from file:// the engine reads, fills and exports a dropped trial', 
   await idle(page, 300000);
   assert.equal(await page.evaluate(() => window.gapfill.state.filled), true);
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download-c3d')]);
-  assert.equal(download.suggestedFilename(), 'trial.filled.c3d');
+  assert.equal(download.suggestedFilename(), 'trial-filled.c3d');
   assert.deepEqual(foreignRequests(requests, url), []);
   assert.deepEqual(errors, []);
   await context.close();

@@ -1,10 +1,11 @@
-// The page's pure functions, in Node (no browser): runs of sample states for the gap overview, output file
-// names, the format a batch writes back in, the up-axis guess, and the zip of several results.
+// The page's pure functions, in Node (no browser): runs of sample states for the gap overview, the up-axis
+// guess, the zip of several results, and the hints under error messages.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { unzipSync } from 'fflate';
 import { computeRuns } from '../../web/timeline.js';
-import { filledName, sameFormat, zipFiles } from '../../web/download.js';
+import { zipFiles } from '../../web/download.js';
+import { describeError } from '../../web/messages.js';
 import { guessUpAxis } from '../../web/viewer.js';
 import { syntheticLoaded } from './helpers.mjs';
 
@@ -27,22 +28,6 @@ test('computeRuns finds exactly the gaps of a generated trial', () => {
   const found = rows.flatMap((row, m) => row.missing.map(([first, last]) => ({ marker: m, first, last })));
   const key = (g) => `${g.marker}:${g.first}-${g.last}`;
   assert.deepEqual(found.map(key).sort(), r.gaps.map(key).sort());
-});
-
-test('output names derive from the input name and the format', () => {
-  assert.equal(filledName('walk01.c3d', 'c3d'), 'walk01.filled.c3d');
-  assert.equal(filledName('C:\\data\\Trial 3.C3D', 'trc'), 'Trial 3.filled.trc');
-  assert.equal(filledName('subject/run.trc', 'csv'), 'run.filled.csv');
-  assert.equal(filledName('noext', 'c3d'), 'noext.filled.c3d');
-  assert.equal(filledName('', 'tsv'), 'trial.filled.tsv');
-});
-
-test('a batch writes each file back in the format it was read in, C3D when unknown', () => {
-  assert.equal(sameFormat('c3d'), 'c3d');
-  assert.equal(sameFormat('TRC'), 'trc');
-  assert.equal(sameFormat('csv (Vicon Nexus)'), 'csv');
-  assert.equal(sameFormat('tsv'), 'tsv');
-  assert.equal(sameFormat('something else'), 'c3d');
 });
 
 test('the up axis is guessed as the axis of the body\'s height, Z up or Y up, despite gaps', () => {
@@ -75,4 +60,15 @@ test('zipFiles stores every result under a unique name, bytes unchanged', () => 
   assert.deepEqual(Object.keys(files).sort(), ['x.filled-2.c3d', 'x.filled.c3d', 'y.filled.trc']);
   assert.deepEqual([...files['x.filled.c3d']], [1, 2, 3]);
   assert.deepEqual([...files['x.filled-2.c3d']], [9, 8]);
+});
+
+test('an error while writing gets a hint about formats, not the hint for a file that cannot be read', () => {
+  const error = { kind: 'unsupported', message: 'TRC cannot hold marker labels with tabs' };
+  const written = describeError('Could not write TRC for', 'walk.c3d', error, { writing: true });
+  assert.equal(written.what, 'Could not write TRC for walk.c3d');
+  assert.equal(written.detail, 'TRC cannot hold marker labels with tabs.');
+  assert.doesNotMatch(written.hint, /not supported yet|capture software/);
+  assert.match(written.hint, /choose another format/);
+  // Reading keeps its own hint.
+  assert.match(describeError('Could not read', 'walk.c3d', error).hint, /not supported yet/);
 });

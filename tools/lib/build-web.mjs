@@ -132,7 +132,8 @@ async function bundle(entry, rootDir) {
   const res = await build({
     configFile: false, logLevel: 'warn', root: rootDir, publicDir: false,
     // The engine's client module, which the served site has beside the page's modules (copied above).
-    resolve: { alias: [{ find: /^\.\/split_fill\.js$/, replacement: path.join(wasmSrc, 'split_fill.js') }] },
+    resolve: { alias: [{ find: /^\.\/split_fill\.js$/, replacement: path.join(wasmSrc, 'split_fill.js') },
+                       { find: /^(\.\.?)\/protocol\.js$/, replacement: path.join(wasmSrc, 'protocol.js') }] },
     build: {
       write: false, minify: true, target: 'es2022', modulePreload: false, reportCompressedSize: false,
       assetsInlineLimit: 1 << 30,

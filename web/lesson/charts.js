@@ -106,20 +106,8 @@ function niceStepReal(raw) {
   return 10 * p;
 }
 
-// Standard normal CDF (Abramowitz & Stegun 7.1.26 through erf; |error| < 1.5e-7).
-export function normalCdf(z) {
-  const t = 1 / (1 + 0.3275911 * Math.abs(z) / Math.SQRT2);
-  const y = 1 - (((((1.061405429 * t - 1.453152027) * t) + 1.421413741) * t - 0.284496736) * t + 0.254829592) * t * Math.exp(-z * z / 2);
-  return z >= 0 ? 0.5 + 0.5 * y : 0.5 - 0.5 * y;
-}
-
-// Eq. 5 for one j: z = (d − μ)/σ and the probability P(−|z| ≤ Z ≤ |z|) that the solver drives towards 0.
-export function principle1(distance, mean, sd) {
-  const z = sd > 0 ? (distance - mean) / sd : 0;
-  return { z, probability: 2 * normalCdf(Math.abs(z)) - 1 };
-}
-
-// items: [{name, colour, mean, sd, distance}]: one panel per item, N(μ, σ) with P(−|z| ≤ Z ≤ |z|) shaded.
+// items: [{name, colour, mean, sd, distance, probability}]: one panel per item, N(μ, σ) with the engine's
+// P(−|z| ≤ Z ≤ |z|) of Eq. 5 (z = (d − μ)/σ) shaded.
 export function normalCurves(canvas, items, units = 'mm') {
   const [w, h] = box(canvas);
   const ctx = prepareCanvas(canvas, w, h);
@@ -128,7 +116,7 @@ export function normalCurves(canvas, items, units = 'mm') {
   const pw = w / cols, ph = h / rows;
   items.forEach((it, k) => {
     const ox = (k % cols) * pw, oy = Math.floor(k / cols) * ph;
-    const { z, probability } = principle1(it.distance, it.mean, it.sd);
+    const z = it.sd > 0 ? (it.distance - it.mean) / it.sd : 0, { probability } = it;
     const zMax = Math.max(3.2, Math.min(8, Math.abs(z) + 0.6));
     const L = ox + 8, R = ox + pw - 8, T = oy + 34, B = oy + ph - 20;
     const xOf = (zz) => L + ((zz + zMax) / (2 * zMax)) * (R - L);
