@@ -26,9 +26,7 @@ val ErrorValue(std::string_view kind, const std::string& message) {
 }
 
 val StringArray(const std::vector<std::string>& strings) {
-  val a = val::array();
-  for (std::size_t i = 0; i < strings.size(); ++i) a.set(i, strings[i]);
-  return a;
+  return ArrayOf(strings, [](const std::string& text) { return val(text); });
 }
 
 val FiniteOrNull(double v) { return std::isfinite(v) ? val(v) : val::null(); }
@@ -168,24 +166,18 @@ gapfill::ProgressFn ProgressFrom(const val& fn) {
 }
 
 val MethodsValue() {
-  val a = val::array();
-  const auto& methods = gapfill::Methods();
-  for (std::size_t i = 0; i < methods.size(); ++i) {
+  return ArrayOf(gapfill::Methods(), [](const gapfill::MethodInfo& info) {
     val m = val::object();
-    m.set("name", methods[i].name);
-    m.set("description", methods[i].description);
-    m.set("fillsEdges", methods[i].fills_edges);
-    a.set(i, m);
-  }
-  return a;
+    m.set("name", info.name);
+    m.set("description", info.description);
+    m.set("fillsEdges", info.fills_edges);
+    return m;
+  });
 }
 
 // The option table; `default` is typed (number, boolean or string), `defaultText` is the table's own text.
 val OptionsValue() {
-  val a = val::array();
-  const auto& table = gapfill::OptionTable();
-  for (std::size_t i = 0; i < table.size(); ++i) {
-    const auto& o = table[i];
+  return ArrayOf(gapfill::OptionTable(), [](const auto& o) {
     val v = val::object();
     v.set("name", o.name);
     v.set("type", o.type);
@@ -195,23 +187,19 @@ val OptionsValue() {
     else if (o.type == "string") v.set("default", o.default_value);
     else v.set("default", std::stod(o.default_value));
     v.set("defaultText", o.default_value);
-    a.set(i, v);
-  }
-  return a;
+    return v;
+  });
 }
 
 // The export formats of formats.h: [{name, extension, label}], in the order a page shows them.
 val ExportFormatsValue() {
-  val a = val::array();
-  const auto& formats = gapfill::ExportFormats();
-  for (std::size_t i = 0; i < formats.size(); ++i) {
+  return ArrayOf(gapfill::ExportFormats(), [](const gapfill::ExportFormat& format) {
     val f = val::object();
-    f.set("name", std::string(formats[i].name));
-    f.set("extension", std::string(formats[i].extension));
-    f.set("label", std::string(formats[i].label));
-    a.set(i, f);
-  }
-  return a;
+    f.set("name", std::string(format.name));
+    f.set("extension", std::string(format.extension));
+    f.set("label", std::string(format.label));
+    return f;
+  });
 }
 
 std::size_t SizeField(const val& spec, const char* key, std::size_t fallback) {

@@ -51,6 +51,14 @@ val CopyToJs(const char* constructor, const T* data, std::size_t n) {
   return array;
 }
 
+// [object_of(x) for x in list]: a JS array of one value per element.
+template <class List, class Fn>
+val ArrayOf(const List& list, Fn&& object_of) {
+  val a = val::array();
+  for (std::size_t i = 0; i < list.size(); ++i) a.set(i, object_of(list[i]));
+  return a;
+}
+
 // ---- out ------------------------------------------------------------------------------------------------------
 val TrialValue(const Trial& t, bool float64);  // {points, states, gaps[, points64]}
 val SummaryValue(const Trial& t, const std::string& name);
