@@ -105,111 +105,23 @@ val MetricsOfCurrent() {
   return Guard([&] { return MetricsValue(TheSession().Measure()); });
 }
 
-double Quantile(std::vector<double> v, double q) {  // linear interpolation between order statistics (R type 7)
-  std::sort(v.begin(), v.end());
-  const double h = (v.size() - 1) * q;
-  const std::size_t lo = static_cast<std::size_t>(std::floor(h));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (h - lo) * (v[hi] - v[lo]);
-}
-
-// The one request that is not yet one call into core: it becomes a call into core's §4 experiment once core has
-// it, so that the page's Validate and `gapfill bench` give the same table.
-// The paper's protocol (§4.2, §4.5) on the loaded trial: for every gap length × marker count × combination
-// (seed + combination index) knock out, fill with each method (options applied to every method), evaluate.
-// spec: {lengths:[frames], markers:[count], where:'middle'|'edge', combos, seed, methods:[names], options:{}}.
+// The paper's protocol (§4.2, §4.5) on the trial as loaded, as `gapfill bench` runs it (core's RunProtocol; the
+// knockouts are seeded by the trial's name, so the same file gives the same table).
+// spec: {lengths:[frames], markers:[count], where:'middle'|'edge', combos, seed, methods:[names]}.
 // → {rows:[{method, length, markers, combo, rmseMarkerMm, rmsePoseMm, maxErrorMm, unfilled, seconds}],
-//    summary:[{method, n, mean, median, sd, iqr, min, max}] of rmseMarkerMm} or {error}.
+//    summary:[{method, n, mean, median, sd, iqr, min, max}] of rmseMarkerMm, notes} or {cancelled} or {error}.
 val EvaluateMethods(const val& spec, const val& progress) {
   return Guard([&] {
-    const gapfill::Trial& loaded = TheSession().loaded();
-    const auto lengths = SizeList(spec, "lengths", 60);
-    const auto marker_counts = SizeList(spec, "markers", 1);
-    const std::size_t combos = SizeField(spec, "combos", 1);
-    const std::uint64_t seed = SizeField(spec, "seed", 1);
-    std::vector<std::string> methods;
-    const val m = spec["methods"];
-    if (m.isUndefined()) methods.push_back(gapfill::FillOptions().method);
-    else
-      for (std::size_t i = 0, n = m["length"].as<std::size_t>(); i < n; ++i)
-        methods.push_back(val::global("String")(m[i]).as<std::string>());
-    if (combos == 0 || methods.empty())
-      throw gapfill::Error(gapfill::ErrorKind::kInvalidOptions, "evaluate: needs at least one combo and one method");
-    std::vector<gapfill::FillOptions> options;
-    for (const auto& name : methods) {
-      gapfill::FillOptions o = OptionsFrom(spec["options"]);
-      gapfill::SetOption(o, "method", name);
-      const auto errors = gapfill::ValidateOptions(o);
-      if (!errors.empty()) throw gapfill::Error(gapfill::ErrorKind::kInvalidOptions, errors.front());
-      options.push_back(std::move(o));
+    TheSession().loaded();  // "no trial is loaded" before the spec's own errors
+    const gapfill::ProtocolOptions options = ProtocolOptionsFrom(spec);
+    gapfill::Progress reporter(ProgressFrom(progress));
+    const gapfill::ProtocolResult result = TheSession().Evaluate(options, reporter);
+    if (result.cancelled) {
+      val r = val::object();
+      r.set("cancelled", true);
+      return r;
     }
-
-    const gapfill::ProgressFn report = ProgressFrom(progress);
-    const double runs = static_cast<double>(lengths.size() * marker_counts.size() * combos * methods.size());
-    double done = 0, last_post_ms = -1e300;
-    std::vector<std::vector<double>> per_method(methods.size());
-    val rows = val::array();
-    std::size_t row = 0;
-    for (std::size_t length : lengths)
-      for (std::size_t markers : marker_counts)
-        for (std::size_t c = 0; c < combos; ++c) {
-          gapfill::Trial knocked = loaded;
-          const gapfill::KnockoutMask mask = gapfill::Knockout(knocked, KnockoutSpecFrom(spec, length, markers, seed + c));
-          for (std::size_t i = 0; i < methods.size(); ++i) {
-            const std::string stage = methods[i] + ", " + std::to_string(length) + " frames";
-            gapfill::ProgressFn sub;  // each Fill() posts its first and last update; pass on one per 50 ms
-            if (report)
-              sub = [&, stage](double f, std::string_view) {
-                const double now = emscripten_get_now();
-                if (now - last_post_ms < 50.0) return true;
-                last_post_ms = now;
-                return report((done + f) / runs, stage);
-              };
-            gapfill::FillResult result = gapfill::Fill(knocked, options[i], sub);
-            if (result.report.cancelled) {
-              val r = val::object();
-              r.set("cancelled", true);
-              return r;
-            }
-            const gapfill::Metrics metrics = gapfill::Evaluate(loaded, result.trial, mask);
-            val o = val::object();
-            o.set("method", methods[i]);
-            o.set("length", length);
-            o.set("markers", markers);
-            o.set("combo", c);
-            o.set("rmseMarkerMm", metrics.rmse_marker_mm);
-            o.set("rmsePoseMm", metrics.rmse_pose_mm);
-            o.set("maxErrorMm", metrics.max_error_mm);
-            o.set("unfilled", metrics.unfilled_samples);
-            o.set("seconds", result.report.seconds);
-            rows.set(row++, o);
-            per_method[i].push_back(metrics.rmse_marker_mm);
-            done += 1;
-          }
-        }
-    val summary = val::array();
-    for (std::size_t i = 0; i < methods.size(); ++i) {
-      const auto& v = per_method[i];
-      double mean = 0, sd = 0;
-      for (double x : v) mean += x;
-      mean /= v.size();
-      for (double x : v) sd += (x - mean) * (x - mean);
-      sd = v.size() > 1 ? std::sqrt(sd / (v.size() - 1)) : 0.0;  // sample SD
-      val o = val::object();
-      o.set("method", methods[i]);
-      o.set("n", v.size());
-      o.set("mean", mean);
-      o.set("median", Quantile(v, 0.5));
-      o.set("sd", sd);
-      o.set("iqr", Quantile(v, 0.75) - Quantile(v, 0.25));
-      o.set("min", *std::min_element(v.begin(), v.end()));
-      o.set("max", *std::max_element(v.begin(), v.end()));
-      summary.set(i, o);
-    }
-    val r = val::object();
-    r.set("rows", rows);
-    r.set("summary", summary);
-    return r;
+    return ProtocolValue(result, options);
   });
 }
 

@@ -146,6 +146,13 @@ val ReportValue(const gapfill::FillReport& report, const Trial& t) {
     o.set("status", std::string(gapfill::GapStatusName(g.status)));
     o.set("filledSamples", g.filled_samples);
     o.set("reason", g.reason);
+    o.set("left", ArrayOf(g.left, [](const gapfill::LeftStretch& stretch) {  // what stayed missing, and why
+      val l = val::object();
+      l.set("first", stretch.first);
+      l.set("last", stretch.last);
+      l.set("reason", stretch.reason);
+      return l;
+    }));
     o.set("estimatedErrorMm", FiniteOrNull(g.estimated_error_mm));
     gaps.set(i, o);
   }
@@ -245,6 +252,60 @@ std::vector<std::size_t> SizeList(const val& spec, const char* key, std::size_t 
   if (out.empty())
     throw gapfill::Error(gapfill::ErrorKind::kInvalidOptions, std::string(key) + ": the list is empty");
   return out;
+}
+
+gapfill::ProtocolOptions ProtocolOptionsFrom(const val& spec) {
+  gapfill::ProtocolOptions o;
+  o.lengths = SizeList(spec, "lengths", 60);
+  o.marker_counts = SizeList(spec, "markers", 1);
+  o.combinations = SizeField(spec, "combos", 1);
+  o.seed = SizeField(spec, "seed", 1);
+  o.placement = PlacementFrom(spec);
+  const val m = spec["methods"];
+  if (m.isUndefined()) o.methods.push_back(gapfill::FillOptions().method);
+  else
+    for (std::size_t i = 0, n = m["length"].as<std::size_t>(); i < n; ++i)
+      o.methods.push_back(val::global("String")(m[i]).as<std::string>());
+  const auto errors = gapfill::ValidateProtocolOptions(o);
+  if (!errors.empty()) throw gapfill::Error(gapfill::ErrorKind::kInvalidOptions, errors.front());
+  return o;
+}
+
+val ProtocolValue(const gapfill::ProtocolResult& result, const gapfill::ProtocolOptions& options) {
+  const val rows = ArrayOf(result.runs, [](const gapfill::ProtocolRun& run) {
+    val o = val::object();
+    o.set("method", run.method);
+    o.set("length", run.length);
+    o.set("markers", run.markers);
+    o.set("combo", run.combination);
+    o.set("rmseMarkerMm", run.metrics.rmse_marker_mm);
+    o.set("rmsePoseMm", run.metrics.rmse_pose_mm);
+    o.set("maxErrorMm", run.metrics.max_error_mm);
+    o.set("unfilled", run.metrics.unfilled_samples);
+    o.set("seconds", run.seconds);
+    return o;
+  });
+  const val summary = ArrayOf(options.methods, [&](const std::string& method) {
+    std::vector<double> rmse;
+    for (const auto& run : result.runs)
+      if (run.method == method) rmse.push_back(run.metrics.rmse_marker_mm);
+    const gapfill::Summary s = gapfill::Summarise(rmse);
+    val o = val::object();
+    o.set("method", method);
+    o.set("n", s.n);
+    o.set("mean", s.mean);
+    o.set("median", s.median);
+    o.set("sd", s.sd);
+    o.set("iqr", s.iqr);
+    o.set("min", s.min);
+    o.set("max", s.max);
+    return o;
+  });
+  val r = val::object();
+  r.set("rows", rows);
+  r.set("summary", summary);
+  r.set("notes", StringArray(result.notes));
+  return r;
 }
 
 val MetricsValue(const gapfill::Metrics& m) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "gapfill/error.h"
+#include "gapfill/evaluation.h"
 #include "gapfill/explain.h"
 #include "gapfill/fill.h"
 #include "gapfill/knockout.h"
@@ -69,7 +70,9 @@ val ExportFormatsValue();  // [{name, extension, label}]
 val MetricsValue(const Metrics& m);
 val ExplanationValue(const Explanation& e, const Trial& t, int requested_principles);
 val SplitPlanValue(const SplitFill& split);  // {forward, backward, parts: [{markers, samples}]}
-val PassValue(const PassEstimates& p);       // fingerprint as 16 hex digits: a JS number cannot hold 64 bits
+val PassValue(const PassEstimates& p);
+// {rows, summary (Summarise of rmseMarkerMm per method), notes}
+val ProtocolValue(const ProtocolResult& result, const ProtocolOptions& options);       // fingerprint as 16 hex digits: a JS number cannot hold 64 bits
 
 // ---- in -------------------------------------------------------------------------------------------------------
 FillOptions OptionsFrom(const val& js);   // each field through SetOption, as its JS String() text
@@ -81,5 +84,8 @@ Principles PrinciplesFrom(const val& js);
 PassDirection DirectionFrom(const std::string& name, const std::string& where);
 std::vector<std::size_t> PartsFrom(const val& parts, std::size_t count);
 PassEstimates PassFrom(const val& js, const std::string& which);
+// {lengths, markers, where, combos, seed, methods}: each list a number or an array; methods default to the
+// default method. Refused as ValidateProtocolOptions refuses.
+ProtocolOptions ProtocolOptionsFrom(const val& spec);
 
 }  // namespace gapfill::wasm

@@ -34,8 +34,8 @@ export const Request = Object.freeze({
   EXPORT: 'export',
   /**
    * {type:'evaluate', id, spec:{lengths:[frames], markers:[count], where:'middle'|'edge', combos, seed,
-   *  methods:[names], options:{...} (FillOptions applied to every method)}}
-   * → zero or more Reply.PROGRESS, then Reply.EVALUATED. Runs on the trial as loaded; the held trial is unchanged.
+   *  methods:[names]}} → zero or more Reply.PROGRESS, then Reply.EVALUATED: core's §4 experiment (RunProtocol) on
+   * the trial as loaded under its name, as `gapfill bench FILE` runs it; the held trial is unchanged.
    */
   EVALUATE: 'evaluate',
   /** {type:'knockout', id, spec:{length, markers, where, seed}[, float64]} → Reply.KNOCKED_OUT. */
@@ -93,6 +93,7 @@ export const Reply = Object.freeze({
   /**
    * {type:'filled', id, points, states, gaps (what is still missing)[, points64], report:{method,
    *  gaps:[{marker, label, first, last, method, status:'filled'|'partly filled'|'not filled', filledSamples, reason,
+   *  left:[{first, last, reason}] (the stretches left missing),
    *  estimatedErrorMm (null when the method gives none)}], samplesMissing, samplesFilled, cancelled, seconds, notes}}
    */
   FILLED: 'filled',
@@ -103,7 +104,7 @@ export const Reply = Object.freeze({
   EXPORTED: 'exported',
   /**
    * {type:'evaluated', id, rows:[{method, length, markers, combo, rmseMarkerMm, rmsePoseMm, maxErrorMm,
-   *  unfilled, seconds}], summary:[{method, n, mean, median, sd, iqr, min, max}] (of rmseMarkerMm)}
+   *  unfilled, seconds}], summary:[{method, n, mean, median, sd, iqr, min, max}] (of rmseMarkerMm), notes}
    */
   EVALUATED: 'evaluated',
   /** {type:'knockedOut', id, points, states, gaps, mask: Uint8Array (frames × markers, 1 = removed), markers} */

@@ -27,13 +27,13 @@ export function renderFileList(ul, files, current, onPick) {
  * Fills every file in `files` ({name, file: Blob, status, error, result}, updated in place: result = {name,
  * bytes, format, writtenFormat}) through `engine` (engine.js). The file at index `shown` goes last, so the engine
  * holds its fill at the end: `shown` in the outcome is then {loaded, filled} (its replies), else null. A file that
- * cannot be read is said once: not again when the same error was already shown for it. Resolves with {done,
- * failed, unread, shown}; rejects with CancelledError (its `done` says how many were filled) when cancelled.
+ * cannot be read is said once: not again when the same error was already shown for it. Resolves with {done
+ * (files written), failed, unread, shown, samplesFilled, samplesMissing (over the files written)}; rejects with CancelledError (its `done` says how many were filled) when cancelled.
  */
 export async function fillAll({ engine, files, shown, options, messages, onProgress, onFile }) {
   const order = files.map((_, i) => i).filter((i) => i !== shown);
   if (shown >= 0 && shown < files.length) order.push(shown);
-  const outcome = { done: 0, failed: 0, unread: 0, shown: null };
+  const outcome = { done: 0, failed: 0, unread: 0, shown: null, samplesFilled: 0, samplesMissing: 0 };
   for (const [k, i] of order.entries()) {
     const entry = files[i];
     const part = (f, stage) => onProgress((k + f) / order.length, `${entry.name}: ${stage || ''}`);
@@ -59,6 +59,8 @@ export async function fillAll({ engine, files, shown, options, messages, onProgr
         entry.error = null;
         outcome.shown = i === shown ? { loaded, filled } : null;
         outcome.done++;
+        outcome.samplesFilled += filled.report.samplesFilled;
+        outcome.samplesMissing += filled.report.samplesMissing;
       } catch (e) {
         if (e instanceof CancelledError) throw e;
         entry.status = 'error';
@@ -76,8 +78,9 @@ export async function fillAll({ engine, files, shown, options, messages, onProgr
   return outcome;
 }
 
-// "4 filled, 1 could not be read. Use “Download all” for the results."
-export function batchSummary({ done, failed, unread }) {
+// "4 written (120 of 300 missing samples filled), 1 could not be read. Use “Download all” for the results."
+export function batchSummary({ done, failed, unread, samplesFilled = 0, samplesMissing = 0 }) {
   const problems = [failed ? `${failed} could not be filled` : '', unread ? `${unread} could not be read` : ''].filter(Boolean).join(', ');
-  return `${done} filled${problems ? `, ${problems}` : ''}.${done ? ' Use “Download all” for the results.' : ''}`;
+  const written = `${done} written${done ? ` (${samplesFilled} of ${samplesMissing} missing samples filled)` : ''}`;
+  return `${written}${problems ? `, ${problems}` : ''}.${done ? ' Use “Download all” for the results.' : ''}`;
 }

@@ -441,7 +441,7 @@ async function runEvaluate() {
   showProgress(true);
   try {
     const reply = await bridge.evaluate(spec, setProgress);
-    state.evaluation = { spec, rows: reply.rows, summary: reply.summary };
+    state.evaluation = { spec, rows: reply.rows, summary: reply.summary, notes: reply.notes || [] };
     renderEvaluation($('evaluation'), state.evaluation);
   } catch (e) {
     if (e instanceof CancelledError) messages.info('Validation cancelled.');

@@ -65,15 +65,17 @@ export function renderReport(container, report, labels = [], summary = null) {
     container.append(el('p', { className: 'status-not' }, `Not filled: ${[...reasons].map(([r, n]) => `${n} × ${r}`).join('; ')}`));
   }
   for (const n of report.notes || []) container.append(el('p', { className: 'muted', textContent: n }));
-  // One line per gap; the reason (already summed up above) is the status cell's tooltip.
+  // One line per gap: its status, and the frames the engine left missing with the reason for each.
+  const left = (g) => (g.left || []).map((s) => `${s.first + first}–${s.last + first}: ${s.reason}`).join('; ');
   const rows = gaps.map((g) => el('tr', { title: g.reason || '' },
     el('td', { textContent: labels[g.marker] ?? String(g.marker) }),
     el('td', { className: 'num', textContent: `${g.first + first}–${g.last + first}` }),
     el('td', { className: 'num', textContent: String(g.last - g.first + 1) }),
     el('td', { className: g.status === 'filled' ? 'status-filled' : g.status === 'not filled' ? 'status-not' : 'status-partly',
-      textContent: `${g.status}${Number.isFinite(g.estimatedErrorMm) ? ` (≈${g.estimatedErrorMm.toFixed(1)} mm)` : ''}` })));
+      textContent: `${g.status}${Number.isFinite(g.estimatedErrorMm) ? ` (≈${g.estimatedErrorMm.toFixed(1)} mm)` : ''}` }),
+    el('td', { className: 'left', textContent: left(g) })));
   container.append(el('div', { className: 'scroll' }, el('table', {},
-    el('thead', {}, el('tr', {}, ...['marker', 'frames', 'length', 'status'].map((h, i) => el('th', { className: i === 1 || i === 2 ? 'num' : '', textContent: h })))),
+    el('thead', {}, el('tr', {}, ...['marker', 'frames', 'length', 'status', 'left missing'].map((h, i) => el('th', { className: i === 1 || i === 2 ? 'num' : '', textContent: h })))),
     el('tbody', {}, ...rows))));
 }
 
@@ -90,6 +92,7 @@ export function renderEvaluation(container, evaluation) {
     el('thead', {}, el('tr', {}, el('th', { textContent: '' }), ...summary.map((s) => el('th', { className: 'num', textContent: s.method })))),
     el('tbody', {}, ...stats.map((k) => el('tr', {}, el('td', { textContent: k === 'sd' ? 'SD' : k === 'iqr' ? 'IQR' : k[0].toUpperCase() + k.slice(1) }),
       ...summary.map((s) => el('td', { className: 'num', textContent: fmt(s[k]) })))))));
+  for (const n of evaluation.notes || []) container.append(el('p', { className: 'muted', textContent: n }));
   const unfilled = rows.filter((r) => r.unfilled > 0);
   if (unfilled.length) container.append(el('p', { className: 'muted', textContent: `${unfilled.length} fills left samples missing (counted at the penalty the engine applies).` }));
   const canvas = el('canvas');

@@ -83,7 +83,7 @@ Session::Written Session::Write(std::string_view export_format) const {
 Metrics Session::Measure() const {
   CheckLoaded();
   if (!mask_) throw Error(ErrorKind::kInvalidOptions, "no knock-out to evaluate (call knockout first)");
-  return Evaluate(*loaded_, *current_, *mask_);
+  return gapfill::Evaluate(*loaded_, *current_, *mask_);
 }
 
 Explanation Session::Explain(std::size_t marker, std::size_t frame, const FillOptions& options) const {
@@ -95,6 +95,11 @@ Explanation Session::Explain(std::size_t marker, std::size_t frame, const FillOp
     truth = Point3{p[0], p[1], p[2]};
   }
   return gapfill::Explain(t, marker, frame, options, nullptr, truth);
+}
+
+ProtocolResult Session::Evaluate(const ProtocolOptions& options, Progress& progress) const {
+  CheckLoaded();
+  return RunProtocol(*loaded_, name_, options, progress);
 }
 
 const SplitFill& Session::PreparedSplit(const FillOptions& options) {

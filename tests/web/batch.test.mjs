@@ -55,7 +55,7 @@ test('a batch writes every file back in its own format under the engine\'s name'
   assert.deepEqual(st.files.slice(0, 4), FILES.map((f) => ({ status: 'filled', result: { name: f.result, writtenFormat: f.written } })));
   assert.equal(st.files[4].status, 'error');
   assert.equal(st.messages.filter((m) => m.includes('broken.c3d')).length, 1, JSON.stringify(st.messages));
-  assert.ok(st.messages.some((m) => m.startsWith('Batch finished: 4 filled, 1 could not be read.')), JSON.stringify(st.messages));
+  assert.ok(st.messages.some((m) => /^Batch finished: 4 written \(\d+ of \d+ missing samples filled\), 1 could not be read\./.test(m)), JSON.stringify(st.messages));
   // The trial on screen is the C3D, and it shows its fill, as the file list says.
   assert.equal(st.shown, drops[0].name);
   assert.equal(st.filled, true);

@@ -22,6 +22,7 @@
 #include <string_view>
 #include <vector>
 
+#include "gapfill/evaluation.h"
 #include "gapfill/explain.h"
 #include "gapfill/fill.h"
 #include "gapfill/knockout.h"
@@ -80,6 +81,10 @@ class Session {
   // Explains the gomes2021 fill of base at one missing sample (explain.h); after a knockout, a removed sample's
   // truth is the loaded trial's.
   Explanation Explain(std::size_t marker, std::size_t frame, const FillOptions& options) const;
+
+  // The paper's §4 experiment (evaluation.h) on the trial as loaded, under its name (which seeds the knockouts:
+  // `gapfill bench` on the file of that name gives the same runs). The held trials are unchanged.
+  ProtocolResult Evaluate(const ProtocolOptions& options, Progress& progress) const;
 
   // The split fill of base with these options (split_fill.h): the one prepared last when it was prepared for
   // base and these options, else a new one, which replaces it. Valid until the next call that changes base.
