@@ -109,6 +109,11 @@ std::string LeftCodeText(LeftCode code, const FillOptions& o) {
     case LeftCode::kPartnerDistance:
       return "implausible estimate: its distances to the marker's steadiest partners leave the range the trial "
              "measured";
+    case LeftCode::kNoPartner:
+      std::snprintf(buf, sizeof buf, "%g", o.extrapolation_horizon_s);
+      return std::string("none of the marker's steadiest partners is measured there and its own samples are more "
+                         "than ") +
+             buf + " s away (extrapolation_horizon_s): nothing ties an estimate to the body";
     case LeftCode::kSpeed:
       std::snprintf(buf, sizeof buf, "%g", o.plausibility_speed_factor);
       return std::string("implausible estimate: it moves faster than ") + buf +
@@ -174,6 +179,7 @@ void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, s
     a = b + 1;
   }
 
+  const std::size_t horizon = static_cast<std::size_t>(std::floor(options.extrapolation_horizon_s * input.rate + 1e-9));
   std::vector<std::vector<Partner>> partners_of(n);
   std::vector<std::uint8_t> has_partners(n, 0);
   for (const Gap& g : FindGaps(input)) {
@@ -203,7 +209,9 @@ void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, s
         const double d = (p - At(input, f, q.marker)).norm();
         outside += d < q.lo || d > q.hi;
       }
-      if (checked > 0 && 2 * outside > checked) Remove(out, f, m, LeftCode::kPartnerDistance, codes);
+      const std::size_t own = std::min(g.first > 0 ? f - g.first + 1 : frames, g.last + 1 < frames ? g.last + 1 - f : frames);
+      if (checked == 0 && own > horizon) Remove(out, f, m, LeftCode::kNoPartner, codes);
+      else if (checked > 0 && 2 * outside > checked) Remove(out, f, m, LeftCode::kPartnerDistance, codes);
     }
 
     // 2. Speed: the marker cannot have travelled from where it was last measured before the gap (and to where it
