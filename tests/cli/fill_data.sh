@@ -13,8 +13,11 @@ fail() { echo "FAIL: $*"; exit 1; }
 "$bin" fill "$in" -o "$tmp/out.c3d" --report "$tmp/report.json" >"$tmp/stdout" 2>"$tmp/stderr" \
   || fail "fill exited $?: $(cat "$tmp/stderr")"
 grep -q "gaps: .* found, .* filled" "$tmp/stdout" || fail "no gap summary: $(cat "$tmp/stdout")"
-# Every gap touches a valid frame of its marker (even the ghost's), so every gap is filled.
-grep -q "gaps: *3 found, 3 filled, 0 partly filled, 0 not filled" "$tmp/stdout" || fail "not every gap filled: $(cat "$tmp/stdout")"
+# RBAC's gap is filled; the ghost RBAC-1, measured in 8 frames and never on 10 frames with any other marker, is
+# filled only within extrapolation_horizon_s of its samples, and the rest of its two gaps is left, saying why.
+grep -q "gaps: *3 found, 1 filled, 2 partly filled, 0 not filled" "$tmp/stdout" || fail "gap summary: $(cat "$tmp/stdout")"
+grep -q "left: .* in 2 gaps: the marker is measured together with other markers on too few frames" "$tmp/stdout" \
+  || fail "no reason for the ghost's frames left: $(cat "$tmp/stdout")"
 grep -q '"method": "gomes2021"' "$tmp/report.json" || fail "JSON report lacks the method"
 "$bin" info "$tmp/out.c3d" >"$tmp/info" || fail "the output cannot be read back"
 echo "fill data: all checks passed"

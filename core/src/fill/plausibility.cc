@@ -114,6 +114,11 @@ std::string LeftCodeText(LeftCode code, const FillOptions& o) {
       return std::string("none of the marker's steadiest partners is measured there and its own samples are more "
                          "than ") +
              buf + " s away (extrapolation_horizon_s): nothing ties an estimate to the body";
+    case LeftCode::kNoPartnerKnown:
+      std::snprintf(buf, sizeof buf, "%g", o.extrapolation_horizon_s);
+      return std::string("the marker is measured together with other markers on too few frames to know where it "
+                         "belongs, and its own samples are more than ") +
+             buf + " s away (extrapolation_horizon_s)";
     case LeftCode::kSpeed:
       std::snprintf(buf, sizeof buf, "%g", o.plausibility_speed_factor);
       return std::string("implausible estimate: it moves faster than ") + buf +
@@ -210,7 +215,8 @@ void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, s
         outside += d < q.lo || d > q.hi;
       }
       const std::size_t own = std::min(g.first > 0 ? f - g.first + 1 : frames, g.last + 1 < frames ? g.last + 1 - f : frames);
-      if (checked == 0 && own > horizon) Remove(out, f, m, LeftCode::kNoPartner, codes);
+      if (checked == 0 && own > horizon)
+        Remove(out, f, m, partners.empty() ? LeftCode::kNoPartnerKnown : LeftCode::kNoPartner, codes);
       else if (checked > 0 && 2 * outside > checked) Remove(out, f, m, LeftCode::kPartnerDistance, codes);
     }
 

@@ -35,6 +35,7 @@ enum class LeftCode : std::uint8_t {
   kOutsideVolume,
   kPartnerDistance,
   kNoPartner,        // none of the steadiest partners is measured there, beyond the extrapolation horizon
+  kNoPartnerKnown,   // the marker has no partner (too few frames measured with any other), beyond the horizon
   kSpeed,
   kMaxGapFrames,
 };
