@@ -10,7 +10,7 @@ import { installFileInput } from './drop.js';
 import { saveBytes, zipFiles } from './download.js';
 import { renderFileList, fillAll, batchSummary } from './files.js';
 import { createPlayback } from './playback.js';
-import { renderReport, renderEvaluation, renderOptions, readOptions } from './panels.js';
+import { renderReport, leftByReason, renderEvaluation, renderOptions, readOptions } from './panels.js';
 import { createLesson, sampleToExplain } from './lesson/lesson.js';
 
 const $ = (id) => document.getElementById(id);
@@ -300,9 +300,11 @@ async function runFill() {
     const reply = await bridge.fill(fillOptions(), setProgress);
     applyFilled(reply);
     const entry = state.files[state.current];
-    if (entry) entry.status = 'filled';
     const r = reply.report;
-    messages.info(`Filled ${name}:`, `${r.samplesFilled} of ${r.samplesMissing} missing samples in ${r.seconds.toFixed(2)} s.`);
+    if (entry) entry.status = r.samplesFilled === r.samplesMissing ? 'filled' : 'partly filled';
+    const left = leftByReason(r);
+    const why = left.length ? ` ${r.samplesMissing - r.samplesFilled} left missing, most because ${left[0].reason}.` : '';
+    messages.info(`Filled ${name}:`, `${r.samplesFilled} of ${r.samplesMissing} missing samples in ${r.seconds.toFixed(2)} s.${why}`);
   } catch (e) {
     if (e instanceof CancelledError) messages.info('Fill cancelled.', 'The trial is as it was loaded.');
     else offerRetry(messages.fromError('Could not fill', name, e), e);

@@ -49,6 +49,23 @@ export function readOptions(container, options, method) {
   return out;
 }
 
+// The samples a fill left missing, by reason (from each gap's `left` stretches): [{reason, samples, gaps}], the most
+// samples first. What the one-line message and the report's summary say.
+export function leftByReason(report) {
+  const by = new Map();
+  for (const g of (report && report.gaps) || []) {
+    const inGap = new Map();
+    for (const s of g.left || []) inGap.set(s.reason, (inGap.get(s.reason) || 0) + s.last - s.first + 1);
+    for (const [reason, samples] of inGap) {
+      const r = by.get(reason) || { reason, samples: 0, gaps: 0 };
+      r.samples += samples;
+      r.gaps += 1;
+      by.set(reason, r);
+    }
+  }
+  return [...by.values()].sort((a, b) => b.samples - a.samples);
+}
+
 // The fill report: totals, then one row per gap (marker, frames, status, why not filled).
 export function renderReport(container, report, labels = [], summary = null) {
   container.replaceChildren();
@@ -59,21 +76,20 @@ export function renderReport(container, report, labels = [], summary = null) {
   container.append(el('p', {},
     el('b', { textContent: `${report.samplesFilled} of ${report.samplesMissing} missing samples filled` }),
     ` with ${report.method} in ${Number(report.seconds).toFixed(2)} s; ${gaps.length - notFilled.length} of ${gaps.length} gaps filled completely.`));
-  if (notFilled.length) {
-    const reasons = new Map();
-    for (const g of notFilled) reasons.set(g.reason || g.status, (reasons.get(g.reason || g.status) || 0) + 1);
-    container.append(el('p', { className: 'status-not' }, `Not filled: ${[...reasons].map(([r, n]) => `${n} × ${r}`).join('; ')}`));
-  }
+  const left = leftByReason(report);
+  if (left.length)
+    container.append(el('p', { className: 'status-not' },
+      `Left missing: ${left.map((l) => `${l.samples} sample${l.samples === 1 ? '' : 's'} in ${l.gaps} gap${l.gaps === 1 ? '' : 's'}: ${l.reason}`).join('; ')}`));
   for (const n of report.notes || []) container.append(el('p', { className: 'muted', textContent: n }));
   // One line per gap: its status, and the frames the engine left missing with the reason for each.
-  const left = (g) => (g.left || []).map((s) => `${s.first + first}–${s.last + first}: ${s.reason}`).join('; ');
+  const stretches = (g) => (g.left || []).map((s) => `${s.first + first}–${s.last + first}: ${s.reason}`).join('; ');
   const rows = gaps.map((g) => el('tr', { title: g.reason || '' },
     el('td', { textContent: labels[g.marker] ?? String(g.marker) }),
     el('td', { className: 'num', textContent: `${g.first + first}–${g.last + first}` }),
     el('td', { className: 'num', textContent: String(g.last - g.first + 1) }),
     el('td', { className: g.status === 'filled' ? 'status-filled' : g.status === 'not filled' ? 'status-not' : 'status-partly',
       textContent: `${g.status}${Number.isFinite(g.estimatedErrorMm) ? ` (≈${g.estimatedErrorMm.toFixed(1)} mm)` : ''}` }),
-    el('td', { className: 'left', textContent: left(g) })));
+    el('td', { className: 'left', textContent: stretches(g) })));
   container.append(el('div', { className: 'scroll' }, el('table', {},
     el('thead', {}, el('tr', {}, ...['marker', 'frames', 'length', 'status', 'left missing'].map((h, i) => el('th', { className: i === 1 || i === 2 ? 'num' : '', textContent: h })))),
     el('tbody', {}, ...rows))));

@@ -167,8 +167,8 @@ void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, s
   const std::size_t stride = std::max<std::size_t>(1, (frames + kStatisticsFrames - 1) / kStatisticsFrames);
   for (std::size_t f = 0; f < frames; f += stride) stat_frames.push_back(f);
 
-  // Frames where nothing is measured: whatever a method wrote there goes (a brief drop-out is interpolated in 3).
-  const std::size_t brief = static_cast<std::size_t>(std::floor(options.dropout_interpolation_s * input.rate + 1e-9));
+  // The whole-body drop-outs, [first, last] each: runs of frames where nothing is measured.
+  std::vector<std::pair<std::size_t, std::size_t>> dropouts;
   for (std::size_t a = 0; a < frames;) {
     if (any_measured[a]) {
       ++a;
@@ -176,12 +176,17 @@ void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, s
     }
     std::size_t b = a;
     while (b + 1 < frames && !any_measured[b + 1]) ++b;
+    dropouts.emplace_back(a, b);
+    a = b + 1;
+  }
+  // Whatever a method wrote in them goes (a brief drop-out is interpolated in 3).
+  const std::size_t brief = static_cast<std::size_t>(std::floor(options.dropout_interpolation_s * input.rate + 1e-9));
+  for (const auto& [a, b] : dropouts) {
     const LeftCode code = a == 0 || b + 1 == frames ? LeftCode::kDropoutAtEnd
                           : b - a + 1 > brief        ? LeftCode::kDropoutLong
                                                      : LeftCode::kDropoutOneSided;
     for (std::size_t f = a; f <= b; ++f)
       for (std::size_t m = 0; m < n; ++m) Remove(out, f, m, code, codes);
-    a = b + 1;
   }
 
   const std::size_t horizon = static_cast<std::size_t>(std::floor(options.extrapolation_horizon_s * input.rate + 1e-9));
@@ -214,17 +219,18 @@ void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, s
         const double d = (p - At(input, f, q.marker)).norm();
         outside += d < q.lo || d > q.hi;
       }
-      const std::size_t own = std::min(g.first > 0 ? f - g.first + 1 : frames, g.last + 1 < frames ? g.last + 1 - f : frames);
+      // Frames to the nearest measured sample of the marker around the gap.
+      const std::size_t own =
+          std::min(g.first > 0 ? f - g.first + 1 : frames, g.last + 1 < frames ? g.last + 1 - f : frames);
       if (checked == 0 && own > horizon)
         Remove(out, f, m, partners.empty() ? LeftCode::kNoPartnerKnown : LeftCode::kNoPartner, codes);
       else if (checked > 0 && 2 * outside > checked) Remove(out, f, m, LeftCode::kPartnerDistance, codes);
     }
 
     // 2. Speed: the marker cannot have travelled from where it was last measured before the gap (and to where it
-    // is next measured after it) faster than factor × its largest measured step per frame (or the markers'
-    // median largest step, if that is larger), plus the slack of the
-    // step onto the gap (3ε). Measured against those anchors, not frame to frame: a fill that jitters stays, a fill
-    // that runs away goes.
+    // is next measured after it) faster than factor × its largest measured step per frame (or the markers' median
+    // largest step, if that is larger), plus the slack of the step onto the gap (3ε). Measured against those
+    // anchors, not frame to frame: a fill that jitters stays, a fill that runs away goes.
     const double step = options.plausibility_speed_factor * std::max(max_step[m], typical_step);
     const double slack = 3.0 * eps;
     const bool before = g.first > 0, after = g.last + 1 < frames;
@@ -242,13 +248,7 @@ void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, s
 
   // 3. Whole-body drop-outs: brief ones with the marker's own samples on both sides are interpolated; the rest of
   // each drop-out stays missing.
-  for (std::size_t a = 0; a < frames;) {
-    if (any_measured[a]) {
-      ++a;
-      continue;
-    }
-    std::size_t b = a;
-    while (b + 1 < frames && !any_measured[b + 1]) ++b;
+  for (const auto& [a, b] : dropouts) {
     const bool inside = a > 0 && b + 1 < frames && b - a + 1 <= brief;
     for (std::size_t m = 0; m < n && inside; ++m) {
       if (!Present(out, a - 1, m) || !Present(out, b + 1, m)) continue;
@@ -267,7 +267,6 @@ void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, s
         codes[out.sample(f, m)] = LeftCode::kNone;
       }
     }
-    a = b + 1;
   }
 }
 
