@@ -202,6 +202,19 @@ TEST(Gomes2021, WorksInMetres) {
   EXPECT_LT(MaxError(back, truth, FindGaps(gaps_in_mm)), 1.0);
 }
 
+// RMSE (trial units) over the gap samples `filled` holds as filled.
+double RmseOverFilled(const Trial& filled, const Trial& truth, const std::vector<Gap>& gaps) {
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (const Gap& g : gaps)
+    for (std::size_t f = g.first; f <= g.last; ++f) {
+      if (filled.state_at(f, g.marker) != SampleState::kFilled) continue;
+      ++count;
+      for (int k = 0; k < 3; ++k) sum += std::pow(filled.at(f, g.marker)[k] - truth.at(f, g.marker)[k], 2);
+    }
+  return count ? std::sqrt(sum / static_cast<double>(count)) : 0.0;
+}
+
 // The paper's protocol in miniature on a generated walking figure: long gaps in the middle, several markers.
 TEST(Gomes2021, BeatsLinearInterpolationOnLongGapsOfAWalkingFigure) {
   const Trial truth = testing::BodyTrial(2400);
@@ -215,10 +228,17 @@ TEST(Gomes2021, BeatsLinearInterpolationOnLongGapsOfAWalkingFigure) {
     const auto gaps = FindGaps(t);
     FillOptions linear;
     linear.method = "linear";
-    const double ours = testing::RmseOverGaps(Fill(t, FillOptions{}).trial, truth, gaps);
-    const double theirs = testing::RmseOverGaps(Fill(t, linear).trial, truth, gaps);
-    std::printf("[ gomes2021 vs linear ] gaps of %zu frames, 6 markers x 2 gaps: RMSE %.2f mm vs %.2f mm\n", length,
-                ours, theirs);
+    // Scored over the samples each method wrote: Fill()'s guard leaves linear's samples that leave the body, and
+    // may leave a few of gomes2021's at a knife edge of its thresholds (the generated figure differs in its last
+    // bits between glibc and musl, so native and WASM need not leave the same ones); gomes2021 must write nearly all.
+    const FillResult ours_fill = Fill(t, FillOptions{}), theirs_fill = Fill(t, linear);
+    const double ours = RmseOverFilled(ours_fill.trial, truth, gaps);
+    const double theirs = RmseOverFilled(theirs_fill.trial, truth, gaps);
+    std::printf("[ gomes2021 vs linear ] gaps of %zu frames, 6 markers x 2 gaps: RMSE %.2f mm vs %.2f mm over the "
+                "samples written (%zu and %zu of %zu)\n",
+                length, ours, theirs, ours_fill.report.samples_filled, theirs_fill.report.samples_filled,
+                ours_fill.report.samples_missing);
+    EXPECT_GE(100 * ours_fill.report.samples_filled, 99 * ours_fill.report.samples_missing);
     EXPECT_LT(ours, theirs);
     EXPECT_LT(ours, 30.0);  // the paper reports 3–6 cm RMSE on real recordings (Table 6)
   }
