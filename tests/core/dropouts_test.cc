@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "comparator_checks.h"
 #include "gapfill/fill.h"
 #include "gapfill/gaps.h"
 #include "gapfill/metrics.h"
@@ -104,9 +105,7 @@ TEST(Dropouts, Gomes2021FillsTheSupportedFramesNextToADropout) {
   EXPECT_EQ(filled, total);
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryMethod, Dropouts,
-                         ::testing::Values("gomes2021", "gomes2021_rigid", "linear", "spline", "pattern", "rigid",
-                                           "pca", "auto"),
+INSTANTIATE_TEST_SUITE_P(EveryMethod, Dropouts, ::testing::ValuesIn(testing::EveryMethodName()),
                          [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "c3d_corpus.h"
+#include "comparator_checks.h"
 #include "gapfill/fill.h"
 #include "gapfill/formats.h"
 #include "gapfill/gaps.h"
@@ -76,9 +77,7 @@ TEST_P(NaturalGaps, WritesOnlyPlausibleSamplesAndReportsWhatItWrote) {
   EXPECT_GE(recordings, 10u) << "the shared data holds more recordings with natural gaps than were found";
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryMethod, NaturalGaps,
-                         ::testing::Values("gomes2021", "gomes2021_rigid", "linear", "spline", "pattern", "rigid",
-                                           "pca", "auto"),
+INSTANTIATE_TEST_SUITE_P(EveryMethod, NaturalGaps, ::testing::ValuesIn(testing::EveryMethodName()),
                          [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
 
 }  // namespace

@@ -11,6 +11,12 @@
 
 namespace gapfill::testing {
 
+std::vector<std::string> EveryMethodName() {
+  std::vector<std::string> names;
+  for (const MethodInfo& m : Methods()) names.push_back(m.name);
+  return names;
+}
+
 double RmseOverGaps(const Trial& filled, const Trial& truth, const std::vector<Gap>& gaps) {
   double sum = 0.0;
   std::size_t count = 0;

@@ -23,6 +23,9 @@ double MaxErrorMm(const Trial& truth, const Trial& filled, std::size_t marker, s
 // Root mean square error over every sample of `gaps` (filled or not), in the trial's units.
 double RmseOverGaps(const Trial& filled, const Trial& truth, const std::vector<Gap>& gaps);
 
+// The name of every registered method (Methods(), in its order), for tests that hold for every one.
+std::vector<std::string> EveryMethodName();
+
 // `markers` markers whose coordinates are fixed linear mixtures of `components` smooth latent signals (sines of
 // different frequencies) plus a fixed offset per marker, in mm, every sample measured: the centred data has rank
 // `components` exactly. Deterministic for a seed.
