@@ -438,12 +438,6 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
                                     0.9 + 0.1 * static_cast<double>(c + 1) / static_cast<double>(nc));
     if (!RunCandidate(candidates[c], filled[c], mine, ctx.calibration, sub, &reasons[c])) return;
     std::vector<LeftCode> codes(input.state.size(), LeftCode::kNone);
-    for (std::size_t s2 = 0; s2 < input.state.size(); ++s2) {
-      if (input.state[s2] != SampleState::kMissing) continue;
-      const double* p = &filled[c].xyz[3 * s2];
-      if (filled[c].state[s2] != SampleState::kMissing && !(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])))
-        filled[c].state[s2] = SampleState::kMissing;
-    }
     KeepPlausible(input, candidates[c].options, filled[c], codes);
   }
   for (std::size_t j = 0; j < fill_gaps.size(); ++j) {

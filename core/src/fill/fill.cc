@@ -4,7 +4,6 @@
 #include "gapfill/fill.h"
 
 #include <chrono>
-#include <cmath>
 #include <cstring>
 
 #include "gapfill/error.h"
@@ -111,13 +110,9 @@ FillResult GuardedFill(const Trial& input, const FillOptions& options, const Pro
       continue;
     }
     if (out.state[s] == SampleState::kMeasured) out.state[s] = SampleState::kFilled;
-    if (out.state[s] == SampleState::kFilled && !(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) {
-      out.state[s] = SampleState::kMissing;
-      codes[s] = LeftCode::kNonFinite;
-    }
     if (out.state[s] == SampleState::kMissing) p[0] = p[1] = p[2] = 0.0;
   }
-  KeepPlausible(input, options, out, codes);
+  KeepPlausible(input, options, out, codes);  // non-finite estimates included
   std::vector<std::string> long_gap(gaps.size());
   if (options.max_gap_frames > 0) {
     for (std::size_t i = 0; i < gaps.size(); ++i) {

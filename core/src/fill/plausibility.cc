@@ -130,6 +130,13 @@ std::string LeftCodeText(LeftCode code, const FillOptions& o) {
 
 void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, std::vector<LeftCode>& codes) {
   const std::size_t frames = input.frames, n = input.markers();
+  // Nothing non-finite is ever written, whatever else holds.
+  for (std::size_t s = 0; s < out.state.size(); ++s) {
+    const double* p = &out.xyz[3 * s];
+    if (input.state[s] == SampleState::kMissing && out.state[s] == SampleState::kFilled &&
+        !(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])))
+      Remove(out, s / n, s % n, LeftCode::kNonFinite, codes);
+  }
   if (frames == 0 || n == 0) return;
   const double eps = options.measurement_error_mm / MillimetresPerUnit(input.units);
 

@@ -1,5 +1,6 @@
 // Internal: the part of Fill()'s guard that keeps only what the data support (docs/algorithm.md, "What the data
 // support"). Whatever a method wrote, a filled sample is kept only where
+//  - it is finite;
 //  - its frame holds a measured sample of some marker, or it lies in a whole-body drop-out of at most
 //    dropout_interpolation_s with the marker's own samples on both sides; there it is replaced by the cubic
 //    Hermite interpolation between them (never an extrapolation);
@@ -43,8 +44,8 @@ enum class LeftCode : std::uint8_t {
 // The reason text of a code (kMethod has none: the method's reason is used).
 std::string LeftCodeText(LeftCode code, const FillOptions& options);
 
-// Applies the rules above to `out` (the method's result; measured samples already restored to `input`'s and
-// non-finite estimates already missing). `codes` (frames × markers) receives the code of every sample the guard
+// Applies the rules above to `out` (the method's result, its missing samples' states kFilled or kMissing and its
+// measured samples those of `input`). `codes` (frames × markers) receives the code of every sample the guard
 // removed; samples it keeps or writes are left as they are.
 void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, std::vector<LeftCode>& codes);
 
