@@ -70,7 +70,8 @@ Trial RunMethodDirectly(const Trial& in, const FillOptions& options, ProgressFn 
   std::vector<double> estimates(gaps.size());
   const Trial* calibration = nullptr;
   Progress progress(std::move(fn), 0.0);  // every update reaches fn
-  MethodContext ctx{options, calibration, gaps, reasons, stretches, chosen, estimates, notes, progress};
+  std::vector<std::vector<double>> sigmas(gaps.size());
+  MethodContext ctx{options, calibration, gaps, reasons, stretches, chosen, estimates, sigmas, notes, progress};
   FindMethod("gomes2021")->run(out, ctx);
   return out;
 }

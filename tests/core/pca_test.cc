@@ -110,7 +110,8 @@ TEST(PcaFill, StaysBoundedWhenANeighbourHeldStillInTrainingAndMovesInTheGap) {
   std::vector<double> estimates(gaps.size());
   Progress progress;
   const FillOptions options = Pca();
-  MethodContext ctx{options, nullptr, gaps, reasons, stretches, chosen, estimates, notes, progress};
+  std::vector<std::vector<double>> sigmas(gaps.size());
+  MethodContext ctx{options, nullptr, gaps, reasons, stretches, chosen, estimates, sigmas, notes, progress};
   FindMethod("pca")->run(t, ctx);  // the method itself, without Fill()'s guard
   double worst = 0.0, reach = 0.0;
   for (std::size_t f = 0; f < input.frames; ++f)

@@ -89,6 +89,11 @@ struct GapReport {
   std::string reason;               // why it is not (fully) filled, every stretch left named; empty when filled
   std::vector<LeftStretch> left;    // the stretches left missing, in frame order; empty when filled
   double estimated_error_mm = std::numeric_limits<double>::quiet_NaN();  // auto: expected RMSE; NaN otherwise
+  // The method's own estimate of each filled sample's error: one value per frame of the gap (index f - gap.first),
+  // the expected distance between the filled and the true position as a 1-σ figure in mm (docs/algorithm.md,
+  // "Uncertainty"); NaN where the frame was left missing or the method has no estimate for it. Empty when the
+  // method estimates nothing.
+  std::vector<double> sigma_mm;
 };
 
 struct FillReport {
@@ -141,6 +146,9 @@ struct MethodContext {
   std::vector<std::vector<LeftStretch>>& stretches;  // same size as gaps, initially empty
   std::vector<std::string>& chosen;     // same size as gaps; a method that picks per gap (auto) names its choice
   std::vector<double>& estimated_error_mm;  // same size as gaps; NaN unless the method estimates errors
+  // Same size as gaps; a method that estimates each sample's uncertainty writes GapReport::sigma_mm's values here
+  // (one per frame of the gap); left empty otherwise. Frames the guard empties become NaN.
+  std::vector<std::vector<double>>& sigma_mm;
   std::vector<std::string>& notes;
   Progress& progress;
 };

@@ -91,7 +91,8 @@ bool RunCandidate(const Candidate& c, Trial& trial, const std::vector<Gap>& gaps
   std::vector<std::string> reasons(gaps.size()), chosen(gaps.size()), notes;
   std::vector<std::vector<LeftStretch>> stretches(gaps.size());
   std::vector<double> estimates(gaps.size(), std::numeric_limits<double>::quiet_NaN());
-  MethodContext ctx{c.options, calibration, gaps, reasons, stretches, chosen, estimates, notes, progress};
+  std::vector<std::vector<double>> sigmas(gaps.size());
+  MethodContext ctx{c.options, calibration, gaps, reasons, stretches, chosen, estimates, sigmas, notes, progress};
   c.method->run(trial, ctx);
   if (reasons_out) *reasons_out = std::move(reasons);
   return !progress.cancelled();

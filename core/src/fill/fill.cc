@@ -86,8 +86,10 @@ FillResult GuardedFill(const Trial& input, const FillOptions& options, const Pro
   std::vector<std::string> reasons(gaps.size()), chosen(gaps.size());
   std::vector<std::vector<LeftStretch>> stretches(gaps.size());
   std::vector<double> estimates(gaps.size(), std::numeric_limits<double>::quiet_NaN());
+  std::vector<std::vector<double>> sigmas(gaps.size());
   Progress progress(progress_fn);
-  MethodContext context{options, calibration, gaps, reasons, stretches, chosen, estimates, report.notes, progress};
+  MethodContext context{options,   calibration, gaps,         reasons,  stretches, chosen,
+                        estimates, sigmas,      report.notes, progress};
   if (!gaps.empty()) run(out, context);
   if (progress.cancelled()) {
     result.trial = input;
@@ -135,6 +137,7 @@ FillResult GuardedFill(const Trial& input, const FillOptions& options, const Pro
     r.gap = g;
     r.method = chosen[i].empty() ? options.method : chosen[i];
     r.estimated_error_mm = estimates[i];
+    if (sigmas[i].size() == g.length()) r.sigma_mm = std::move(sigmas[i]);
     // Why each frame left is left: the guard's code, else the method's stretch, else the method's reason.
     auto why = [&](std::size_t f) -> std::string {
       const LeftCode code = codes[out.sample(f, g.marker)];
@@ -151,6 +154,7 @@ FillResult GuardedFill(const Trial& input, const FillOptions& options, const Pro
         ++r.filled_samples;
         continue;
       }
+      if (!r.sigma_mm.empty()) r.sigma_mm[f - g.first] = std::numeric_limits<double>::quiet_NaN();
       std::string reason = why(f);
       if (!r.left.empty() && r.left.back().last + 1 == f && r.left.back().reason == reason)
         r.left.back().last = f;
