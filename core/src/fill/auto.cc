@@ -26,19 +26,18 @@
 // candidate that filled it: a candidate that fills a gap only partly, or whose
 // stretch the guard rejects, gives way to the next for those samples only.
 //
-// Knock-out positions come from a 64-bit Mersenne Twister seeded with
-// (auto_seed, round), reduced by modulo rather than
-// std::uniform_int_distribution, whose algorithm differs between standard
-// libraries: native and WASM builds pick the same positions.
+// Knock-out positions and the clusters' order come from the project's one
+// generator (SplitMix64, knockout.h) seeded with (auto_seed, round): integer
+// draws only, so native and WASM builds pick the same positions.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "gapfill/knockout.h"
 #include "comparator_util.h"
 #include "methods.h"
 #include "plausibility.h"
@@ -251,13 +250,13 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
   std::size_t spent = 0;
   auto length_of = [](const TestTrial& t) { return t.copies.front().hi - t.copies.front().lo + 1; };
   for (int round = 0; round < ctx.options.auto_trials; ++round) {
-    std::seed_seq seed{static_cast<std::uint32_t>(ctx.options.auto_seed), static_cast<std::uint32_t>(round)};
-    std::mt19937_64 rng(seed);
+    SplitMix64 rng((static_cast<std::uint64_t>(static_cast<std::uint32_t>(ctx.options.auto_seed)) << 32) |
+                   static_cast<std::uint32_t>(round));
     const std::size_t first_test = tests.size();
     std::vector<std::size_t> turn(clusters.size());
     for (std::size_t k = 0; k < turn.size(); ++k) turn[k] = k;
-    if (round > 0)  // round 0 keeps the time order; later rounds shuffle (Fisher–Yates, modulo draws)
-      for (std::size_t k = turn.size(); k > 1; --k) std::swap(turn[k - 1], turn[rng() % k]);
+    if (round > 0)  // round 0 keeps the time order; later rounds shuffle (Fisher–Yates)
+      for (std::size_t k = turn.size(); k > 1; --k) std::swap(turn[k - 1], turn[rng.Below(k)]);
     for (const std::size_t k : turn) {
       const Cluster& c = clusters[k];
       if (shifts[k].empty()) continue;
@@ -278,7 +277,7 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
                          [](std::ptrdiff_t a, std::ptrdiff_t b) { return std::abs(a) < std::abs(b); });
         const std::size_t near =
             std::min<std::size_t>(from.size(), 4 * static_cast<std::size_t>(ctx.options.auto_trials));
-        return from[rng() % near];
+        return from[rng.Below(near)];
       };
       if (c.at_start || c.at_end) {  // a test trial of its own, cropped at the copy
         std::vector<std::ptrdiff_t> clear;
@@ -452,6 +451,12 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
         if (ctx.chosen[i].empty()) {  // the gap is named after the best-ranked candidate that wrote any of it
           ctx.chosen[i] = candidates[c].options.method;
           if (std::isfinite(score[i][c])) ctx.estimated_error_mm[i] = score[i][c];
+        }
+        // Each sample's uncertainty is the RMSE that ranked the candidate that wrote it (docs/algorithm.md,
+        // "Uncertainty"): measured on this gap's copies, else pooled from tested gaps of about its length.
+        if (std::isfinite(rank[i][c])) {
+          if (ctx.sigma_mm[i].empty()) ctx.sigma_mm[i].assign(g.length(), std::numeric_limits<double>::quiet_NaN());
+          ctx.sigma_mm[i][f - g.first] = rank[i][c];
         }
         ++written;
         break;
