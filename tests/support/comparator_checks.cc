@@ -94,7 +94,10 @@ void ExpectBeatsLinearOnKnockouts(const Trial& trial, const FillOptions& options
   linear.method = "linear";
   const KnockoutResult m = MeasureOnKnockouts(trial, options, 30, 20);
   const KnockoutResult baseline = MeasureOnKnockouts(trial, linear, 30, 20);
-  EXPECT_EQ(m.unfilled, 0u) << options.method;
+  // Fill()'s guard may leave a few samples: on cmu_85_02 spline's 30-frame curve through a foot marker during the
+  // jump left its partners' distances by more than three tolerances (21 of 600 samples, 203 mm from the truth on
+  // average), and those stay missing.
+  EXPECT_LE(m.unfilled, 600u / 20) << options.method;
   EXPECT_LT(m.rmse_mm, baseline.rmse_mm) << options.method;
   EXPECT_LT(m.rmse_mm, bound_mm) << options.method;
   ::testing::Test::RecordProperty("rmse_mm_30_frames", std::to_string(m.rmse_mm));

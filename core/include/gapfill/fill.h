@@ -46,6 +46,10 @@ struct FillOptions {
   // A filled sample must not move faster than this factor times the fastest the marker moved between two
   // measured samples of the trial (between the sample and the nearest kept sample before or after it).
   double plausibility_speed_factor = 2.0;
+  // A filled sample none of whose marker's steadiest partners is measured in its frame is kept only within this
+  // many seconds of the marker's own measured samples: nothing but the marker's own motion then ties it to the
+  // body, and an arm or a leg swings hundreds of millimetres in half a second.
+  double partnerless_horizon_s = 0.2;
 
   // --- auto --------------------------------------------------------------------------------------------------
   std::string auto_methods = "rigid,gomes2021_rigid,pca";  // candidates, comma-separated (docs/results.md: why)

@@ -97,6 +97,41 @@ bool RunCandidate(const Candidate& c, Trial& trial, const std::vector<Gap>& gaps
   return !progress.cancelled();
 }
 
+// Which of the candidates that filled sample (f, m) writes it (offered: those candidates, best-ranked first).
+// Two estimates agree when they lie within kAgreement times the larger of their expected errors (rank, mm; at
+// least kAgreementFloorMm). The best-ranked writes the sample unless
+//  - three or more filled it, it agrees with none of the others and two of those agree with each other: then the
+//    best-ranked of those that agree with another writes it (a candidate alone against two that concur has most
+//    likely carried the marker off with the wrong donors, which no distance check can see: a limb turned about
+//    its one measured partner, a pelvis marker mirrored through its neighbours);
+//  - exactly two filled it and they disagree: then neither does (kDisagree). Which of two is right the data do not
+//    say, and the sample is left rather than guessed.
+// Returns kNone when offered is empty.
+constexpr double kAgreement = 4.0;
+constexpr double kAgreementFloorMm = 5.0;
+constexpr std::size_t kNone = static_cast<std::size_t>(-1), kDisagree = static_cast<std::size_t>(-2);
+std::size_t Consensus(const std::vector<Trial>& filled, const std::vector<std::size_t>& offered,
+                      const std::vector<double>& rank, std::size_t f, std::size_t m, double mm_per_unit) {
+  if (offered.empty()) return kNone;
+  if (offered.size() == 1) return offered.front();
+  auto agree = [&](std::size_t a, std::size_t b) {
+    const double ea = std::isfinite(rank[a]) ? rank[a] : 0.0, eb = std::isfinite(rank[b]) ? rank[b] : 0.0;
+    const double limit_mm = kAgreement * std::max({ea, eb, kAgreementFloorMm});
+    return mm_per_unit * (comparators::Position(filled[a], f, m) - comparators::Position(filled[b], f, m)).norm() <=
+           limit_mm;
+  };
+  if (offered.size() == 2) return agree(offered[0], offered[1]) ? offered.front() : kDisagree;
+  std::vector<std::uint8_t> agrees(offered.size(), 0);
+  bool any = false;
+  for (std::size_t a = 0; a < offered.size(); ++a)
+    for (std::size_t b = a + 1; b < offered.size(); ++b)
+      if (agree(offered[a], offered[b])) agrees[a] = agrees[b] = 1, any = true;
+  if (!any || agrees[0]) return offered.front();
+  for (std::size_t a = 1; a < offered.size(); ++a)
+    if (agrees[a]) return offered[a];
+  return offered.front();
+}
+
 bool FullyFilled(const Trial& trial, const Gap& g) {
   for (std::size_t f = g.first; f <= g.last; ++f) {
     if (trial.state_at(f, g.marker) != SampleState::kFilled) return false;
@@ -440,13 +475,29 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
     std::vector<LeftCode> codes(input.state.size(), LeftCode::kNone);
     KeepPlausible(input, candidates[c].options, filled[c], codes);
   }
+  const double mm_per_unit = MillimetresPerUnit(trial.units);
   for (std::size_t j = 0; j < fill_gaps.size(); ++j) {
     const std::size_t i = fill_gaps[j];
     const Gap& g = ctx.gaps[i];
     std::size_t written = 0;
-    for (std::size_t f = g.first; f <= g.last; ++f)
+    std::vector<std::size_t> offered;  // the candidates that filled the sample, best-ranked first
+    for (std::size_t f = g.first; f <= g.last; ++f) {
+      offered.clear();
+      for (std::size_t c : order[i])
+        if (filled[c].state_at(f, g.marker) == SampleState::kFilled) offered.push_back(c);
+      const std::size_t pick = Consensus(filled, offered, rank[i], f, g.marker, mm_per_unit);
+      if (pick == kDisagree) {
+        std::vector<LeftStretch>& left = ctx.stretches[i];
+        if (!left.empty() && left.back().last + 1 == f)
+          left.back().last = f;
+        else
+          left.push_back({f, f, candidates[offered[0]].options.method + " and " +
+                                    candidates[offered[1]].options.method +
+                                    ", the only candidates that filled it, disagree by more than their expected "
+                                    "errors allow"});
+      }
       for (std::size_t c : order[i]) {
-        if (filled[c].state_at(f, g.marker) != SampleState::kFilled) continue;
+        if (c != pick) continue;
         comparators::WriteFilled(trial, f, g.marker, comparators::Position(filled[c], f, g.marker));
         if (ctx.chosen[i].empty()) {  // the gap is named after the best-ranked candidate that wrote any of it
           ctx.chosen[i] = candidates[c].options.method;
@@ -461,6 +512,7 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
         ++written;
         break;
       }
+    }
     if (written == 0) {
       std::string why;
       for (std::size_t c : order[i]) {

@@ -90,6 +90,10 @@ const std::vector<Field>& Fields() {
     add("plausibility_speed_factor", "all",
         "a filled sample may move at most this factor times the marker's fastest measured speed",
         &FillOptions::plausibility_speed_factor);
+    add("partnerless_horizon_s", "all",
+        "a filled sample with none of the marker's steadiest partners measured in its frame is kept only this close "
+        "(s) to the marker's own measured samples",
+        &FillOptions::partnerless_horizon_s);
     add("auto_methods", "auto", "candidate methods auto chooses from, comma-separated", &FillOptions::auto_methods);
     add("auto_trials", "auto", "knock-out trials per gap shape to estimate each candidate's error",
         &FillOptions::auto_trials);
@@ -176,6 +180,7 @@ std::vector<std::string> ValidateOptions(const FillOptions& o) {
        "must be at least 0");
   rule(o.dropout_interpolation_s >= 0, "dropout_interpolation_s", num(o.dropout_interpolation_s),
        "must be at least 0");
+  rule(o.partnerless_horizon_s >= 0, "partnerless_horizon_s", num(o.partnerless_horizon_s), "must be at least 0");
   rule(o.plausibility_speed_factor >= 1, "plausibility_speed_factor", num(o.plausibility_speed_factor),
        "must be at least 1");
   rule(o.max_gap_frames >= 0, "max_gap_frames", std::to_string(o.max_gap_frames), "must be at least 0");

@@ -20,6 +20,10 @@ constexpr double kVolumeMargin = 0.1;
 // kRelativeTolerance of its mean (docs/algorithm.md, "What the data support": how these were chosen).
 constexpr double kSpreadTolerance = 4.0;
 constexpr double kRelativeTolerance = 0.2;
+// One partner alone condemns a sample when its distance leaves the measured range by more than this many
+// tolerances: no joint bends that far beyond what the trial showed, and a majority of looser partners cannot
+// outvote it.
+constexpr double kGrossTolerances = 3.0;
 
 Eigen::Vector3d At(const Trial& t, std::size_t f, std::size_t m) {
   const double* p = t.at(f, m);
@@ -29,6 +33,7 @@ Eigen::Vector3d At(const Trial& t, std::size_t f, std::size_t m) {
 struct Partner {
   std::size_t marker;
   double lo, hi;  // the allowed distance range, tolerance included
+  double tol;     // that tolerance
 };
 
 // The steadiest partners of marker i: among the markers measured together with it on enough frames, the kPartners
@@ -63,7 +68,7 @@ std::vector<Partner> SteadiestPartners(const Trial& t, std::size_t i, const std:
   for (std::size_t k = 0; k < order.size() && k < kPartners; ++k) {
     const Stats& x = s[order[k].second];
     const double tol = std::max(kSpreadTolerance * order[k].first, kRelativeTolerance * x.mean);
-    out.push_back({order[k].second, std::max(0.0, x.lo - tol), x.hi + tol});
+    out.push_back({order[k].second, std::max(0.0, x.lo - tol), x.hi + tol, tol});
   }
   return out;
 }
@@ -110,15 +115,15 @@ std::string LeftCodeText(LeftCode code, const FillOptions& o) {
       return "implausible estimate: its distances to the marker's steadiest partners leave the range the trial "
              "measured";
     case LeftCode::kNoPartner:
-      std::snprintf(buf, sizeof buf, "%g", o.extrapolation_horizon_s);
+      std::snprintf(buf, sizeof buf, "%g", o.partnerless_horizon_s);
       return std::string("none of the marker's steadiest partners is measured there and its own samples are more "
                          "than ") +
-             buf + " s away (extrapolation_horizon_s): nothing ties an estimate to the body";
+             buf + " s away (partnerless_horizon_s): nothing ties an estimate to the body";
     case LeftCode::kNoPartnerKnown:
-      std::snprintf(buf, sizeof buf, "%g", o.extrapolation_horizon_s);
+      std::snprintf(buf, sizeof buf, "%g", o.partnerless_horizon_s);
       return std::string("the marker is measured together with other markers on too few frames to know where it "
                          "belongs, and its own samples are more than ") +
-             buf + " s away (extrapolation_horizon_s)";
+             buf + " s away (partnerless_horizon_s)";
     case LeftCode::kSpeed:
       std::snprintf(buf, sizeof buf, "%g", o.plausibility_speed_factor);
       return std::string("implausible estimate: it moves faster than ") + buf +
@@ -196,7 +201,7 @@ void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, s
       for (std::size_t m = 0; m < n; ++m) Remove(out, f, m, code, codes);
   }
 
-  const std::size_t horizon = static_cast<std::size_t>(std::floor(options.extrapolation_horizon_s * input.rate + 1e-9));
+  const std::size_t alone = static_cast<std::size_t>(std::floor(options.partnerless_horizon_s * input.rate + 1e-9));
   std::vector<std::vector<Partner>> partners_of(n);
   std::vector<std::uint8_t> has_partners(n, 0);
   for (const Gap& g : FindGaps(input)) {
@@ -220,18 +225,21 @@ void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, s
         continue;
       }
       std::size_t checked = 0, outside = 0;
+      bool gross = false;
       for (const Partner& q : partners) {
         if (!Present(input, f, q.marker)) continue;
         ++checked;
         const double d = (p - At(input, f, q.marker)).norm();
         outside += d < q.lo || d > q.hi;
+        const double wide = (kGrossTolerances - 1.0) * q.tol;
+        gross = gross || d < q.lo - wide || d > q.hi + wide;
       }
       // Frames to the nearest measured sample of the marker around the gap.
       const std::size_t own =
           std::min(g.first > 0 ? f - g.first + 1 : frames, g.last + 1 < frames ? g.last + 1 - f : frames);
-      if (checked == 0 && own > horizon)
+      if (checked == 0 && own > alone)
         Remove(out, f, m, partners.empty() ? LeftCode::kNoPartnerKnown : LeftCode::kNoPartner, codes);
-      else if (checked > 0 && 2 * outside > checked) Remove(out, f, m, LeftCode::kPartnerDistance, codes);
+      else if (checked > 0 && (gross || 2 * outside > checked)) Remove(out, f, m, LeftCode::kPartnerDistance, codes);
     }
 
     // 2. Speed: the marker cannot have travelled from where it was last measured before the gap (and to where it

@@ -5,11 +5,11 @@
 //    dropout_interpolation_s with the marker's own samples on both sides; there it is replaced by the cubic
 //    Hermite interpolation between them (never an extrapolation);
 //  - it lies inside the box of every measured sample of the trial, widened by 10 % of the box's diagonal;
-//  - one of the marker's steadiest partners is measured in its frame, or it is at most extrapolation_horizon_s
+//  - one of the marker's steadiest partners is measured in its frame, or it is at most partnerless_horizon_s
 //    from the marker's own measured samples (nothing else then ties it to the body);
 //  - its distances to the marker's steadiest partners that are measured in its frame stay within the range the
 //    trial measured for them, widened by a tolerance; a sample is implausible when more than half of those
-//    partners say so;
+//    partners say so, or when one of them is outside by more than three tolerances;
 //  - it is no farther from the marker's measured sample just before the gap (and just after it) than the marker
 //    could travel in the frames between at plausibility_speed_factor × its fastest measured speed, plus a slack
 //    for the step onto the gap.
