@@ -27,6 +27,10 @@ const Trial& Session::current() const {
   CheckLoaded();
   return *current_;
 }
+const Body& Session::body() const {
+  CheckLoaded();
+  return body_;
+}
 
 void Session::SetBase(SharedTrial base) {
   split_.reset();
@@ -37,7 +41,9 @@ void Session::SetBase(SharedTrial base) {
 
 void Session::Load(ByteSpan bytes, std::string name) {
   auto trial = std::make_shared<const Trial>(ReadTrial(bytes));  // throws before anything changes
+  Body body = FindBody(*trial);
   loaded_ = std::move(trial);
+  body_ = std::move(body);
   SetBase(loaded_);
   name_ = std::move(name);
   mask_.reset();

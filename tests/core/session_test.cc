@@ -46,6 +46,7 @@ TEST(Session, EveryRequestBeforeALoadSaysNoTrialIsLoaded) {
   ExpectError([&] { s.Undo(); }, ErrorKind::kInvalidInput, message);
   ExpectError([&] { s.Knockout(KnockoutSpec{}); }, ErrorKind::kInvalidInput, message);
   ExpectError([&] { s.PreparedSplit(FillOptions{}); }, ErrorKind::kInvalidInput, message);
+  ExpectError([&] { s.body(); }, ErrorKind::kInvalidInput, message);
 }
 
 TEST(Session, AFailedLoadKeepsTheTrialLoadedBefore) {
@@ -55,6 +56,22 @@ TEST(Session, AFailedLoadKeepsTheTrialLoadedBefore) {
   ExpectError([&] { s.Load(testing::Bytes(""), "empty.csv"); }, ErrorKind::kInvalidInput, "the file is empty");
   EXPECT_EQ(&s.loaded(), before);
   EXPECT_EQ(s.name(), "walk.csv");
+}
+
+TEST(Session, HoldsTheBodyOfTheTrialAsLoadedThroughKnockoutsAndFills) {
+  Session s;
+  s.Load(GappedFile(), "walk.csv");
+  const Body expected = FindBody(s.loaded());
+  ASSERT_FALSE(expected.bones.empty());
+  s.Knockout(KnockoutSpec{30, 2});
+  s.Fill(Method("linear"));
+  ASSERT_EQ(s.body().bones.size(), expected.bones.size());
+  for (std::size_t k = 0; k < expected.bones.size(); ++k) {
+    EXPECT_EQ(s.body().bones[k].a, expected.bones[k].a);
+    EXPECT_EQ(s.body().bones[k].b, expected.bones[k].b);
+    EXPECT_EQ(s.body().bones[k].length, expected.bones[k].length);
+  }
+  EXPECT_EQ(s.body().up_axis, 2);
 }
 
 TEST(Session, LoadedBaseAndCurrentShareOneTrialUntilOneChanges) {

@@ -4,6 +4,7 @@
 //
 //   Session s;
 //   s.Load(bytes, "walk.c3d");                  // loaded = base = current
+//   s.body().bones;                              // the links the page draws, from the trial as loaded
 //   s.Knockout({60, 2});                         // base = current = loaded with samples removed (§4.2)
 //   FillReport r = s.Fill(options);              // current = the fill of base
 //   Metrics m = s.Measure();                     // current against loaded over the removed samples (§4.5)
@@ -22,6 +23,7 @@
 #include <string_view>
 #include <vector>
 
+#include "gapfill/bones.h"
 #include "gapfill/evaluation.h"
 #include "gapfill/explain.h"
 #include "gapfill/fill.h"
@@ -51,6 +53,7 @@ class Session {
   const Trial& base() const;     // what Fill starts from: loaded, or loaded with the knockout's samples removed
   const Trial& current() const;  // the latest result: what Write writes
   const std::string& name() const { return name_; }
+  const Body& body() const;      // FindBody of the trial as loaded (bones.h): kept through knockouts and fills
   const KnockoutMask* mask() const { return mask_ ? &*mask_ : nullptr; }  // null unless after Knockout
 
   // Removes samples from the loaded trial as Knockout() (knockout.h) does; base and current become the result.
@@ -105,6 +108,7 @@ class Session {
 
   SharedTrial loaded_, base_, current_;
   std::string name_;
+  Body body_;
   std::optional<KnockoutMask> mask_;
   // The split fill last prepared and the trial it was prepared on (held, so that it stays valid while base
   // changes hands).
