@@ -29,6 +29,7 @@ gapfill::Session& TheSession() {
 val LoadedValue(const gapfill::Session& s, bool float64) {
   val r = TrialValue(s.current(), float64);
   r.set("summary", SummaryValue(s.current(), s.name()));
+  r.set("body", BodyValue(s.body()));
   return r;
 }
 

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <initializer_list>
+#include <utility>
 #include <limits>
 #include <string>
 #include <vector>
@@ -30,6 +32,18 @@ val StringArray(const std::vector<std::string>& strings) {
 }
 
 val FiniteOrNull(double v) { return std::isfinite(v) ? val(v) : val::null(); }
+
+// {name: number, ...} in the order given.
+val NumbersValue(std::initializer_list<std::pair<const char*, double>> fields) {
+  val o = val::object();
+  for (const auto& [name, value] : fields) o.set(name, value);
+  return o;
+}
+
+val Float32Of(const std::vector<double>& values) {
+  const std::vector<float> f(values.begin(), values.end());
+  return CopyToJs("Float32Array", f.data(), f.size());
+}
 
 val PointsF32(const Trial& t) {
   std::vector<float> p(t.xyz.size());
@@ -97,6 +111,27 @@ val SummaryValue(const Trial& t, const std::string& name) {
   return s;
 }
 
+val BodyValue(const gapfill::Body& body) {
+  std::vector<std::uint32_t> pairs;
+  std::vector<double> lengths, tolerances;
+  for (const auto& b : body.bones) {
+    pairs.push_back(static_cast<std::uint32_t>(b.a));
+    pairs.push_back(static_cast<std::uint32_t>(b.b));
+    lengths.push_back(b.length);
+    tolerances.push_back(b.tolerance);
+  }
+  val r = val::object();
+  r.set("bones", CopyToJs("Uint32Array", pairs.data(), pairs.size()));
+  r.set("lengths", Float32Of(lengths));
+  r.set("tolerances", Float32Of(tolerances));
+  r.set("unlinked", ArrayOf(body.unlinked, [](std::size_t m) { return val(m); }));
+  r.set("components", body.components);
+  r.set("upAxis", std::string(1, "xyz"[body.up_axis]));
+  r.set("low", ArrayOf(body.low, [](double v) { return val(v); }));
+  r.set("high", ArrayOf(body.high, [](double v) { return val(v); }));
+  return r;
+}
+
 // The trial as arrays. `float64`: also the exact coordinates, for callers that compare with native results.
 val TrialValue(const Trial& t, bool float64) {
   val r = val::object();
@@ -154,6 +189,8 @@ val ReportValue(const gapfill::FillReport& report, const Trial& t) {
       return l;
     }));
     o.set("estimatedErrorMm", FiniteOrNull(g.estimated_error_mm));
+    // One 1-σ figure in mm per frame of the gap (NaN: no estimate), or null when the method estimates nothing.
+    o.set("sigmaMm", g.sigma_mm.empty() ? val::null() : Float32Of(g.sigma_mm));
     gaps.set(i, o);
   }
   r.set("gaps", gaps);
@@ -290,15 +327,9 @@ val ProtocolValue(const gapfill::ProtocolResult& result, const gapfill::Protocol
     for (const auto& run : result.runs)
       if (run.method == method) rmse.push_back(run.metrics.rmse_marker_mm);
     const gapfill::Summary s = gapfill::Summarise(rmse);
-    val o = val::object();
+    val o = NumbersValue({{"n", static_cast<double>(s.n)}, {"mean", s.mean}, {"median", s.median}, {"sd", s.sd},
+                          {"iqr", s.iqr}, {"min", s.min}, {"max", s.max}});
     o.set("method", method);
-    o.set("n", s.n);
-    o.set("mean", s.mean);
-    o.set("median", s.median);
-    o.set("sd", s.sd);
-    o.set("iqr", s.iqr);
-    o.set("min", s.min);
-    o.set("max", s.max);
     return o;
   });
   val r = val::object();
@@ -309,13 +340,9 @@ val ProtocolValue(const gapfill::ProtocolResult& result, const gapfill::Protocol
 }
 
 val MetricsValue(const gapfill::Metrics& m) {
-  val r = val::object();
-  r.set("rmsePoseMm", m.rmse_pose_mm);
-  r.set("rmseMarkerMm", m.rmse_marker_mm);
-  r.set("maxErrorMm", m.max_error_mm);
-  r.set("samples", m.samples);
-  r.set("unfilledSamples", m.unfilled_samples);
-  return r;
+  return NumbersValue({{"rmsePoseMm", m.rmse_pose_mm}, {"rmseMarkerMm", m.rmse_marker_mm},
+                       {"maxErrorMm", m.max_error_mm}, {"samples", static_cast<double>(m.samples)},
+                       {"unfilledSamples", static_cast<double>(m.unfilled_samples)}});
 }
 
 val PointValue(const gapfill::Point3& p) {

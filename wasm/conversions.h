@@ -14,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "gapfill/bones.h"
 #include "gapfill/error.h"
 #include "gapfill/evaluation.h"
 #include "gapfill/explain.h"
@@ -63,6 +64,9 @@ val ArrayOf(const List& list, Fn&& object_of) {
 // ---- out ------------------------------------------------------------------------------------------------------
 val TrialValue(const Trial& t, bool float64);  // {points, states, gaps[, points64]}
 val SummaryValue(const Trial& t, const std::string& name);
+// {bones: Uint32Array (a, b per link), lengths, tolerances: Float32Array (trial units), unlinked: [marker],
+//  components, upAxis: 'x'|'y'|'z', low: [x, y, z], high: [x, y, z] (the capture volume, trial units)}
+val BodyValue(const Body& body);
 val ReportValue(const FillReport& report, const Trial& t);
 val MethodsValue();        // [{name, description, fillsEdges}]
 val OptionsValue();        // [{name, type, methods, description, default (typed), defaultText}]

@@ -85,7 +85,10 @@ export const Reply = Object.freeze({
    * {type:'loaded', id, summary:{name, format, variant, markers:[labels], fileLabels, otherPoints:[{label, kind}],
    *  frames, declaredFrames, firstFrame, rate, units, analogChannels, analogRate, missingFraction, notes,
    *  writeBack (the export format name that writes the file back in its own format)},
-   *  points: Float32Array, states: Uint8Array, gaps[, points64: Float64Array (when asked)]}
+   *  points: Float32Array, states: Uint8Array, gaps[, points64: Float64Array (when asked)],
+   *  body:{bones: Uint32Array (two marker indices per link), lengths, tolerances: Float32Array (trial units),
+   *        unlinked:[marker], components, upAxis:'x'|'y'|'z', low:[x,y,z], high:[x,y,z] (the capture volume)}}
+   *  (core's bones.h, of the trial as loaded)
    */
   LOADED: 'loaded',
   /** {type:'progress', id, fraction: 0..1, stage}; during a fill at least every 100 ms (core's methods permitting). */
@@ -94,7 +97,9 @@ export const Reply = Object.freeze({
    * {type:'filled', id, points, states, gaps (what is still missing)[, points64], report:{method,
    *  gaps:[{marker, label, first, last, method, status:'filled'|'partly filled'|'not filled', filledSamples, reason,
    *  left:[{first, last, reason}] (the stretches left missing),
-   *  estimatedErrorMm (null when the method gives none)}], samplesMissing, samplesFilled, cancelled, seconds, notes}}
+   *  estimatedErrorMm (null when the method gives none), sigmaMm: Float32Array (one 1-σ figure in mm per frame
+   *  of the gap, NaN where unknown or left) or null (the method estimates nothing)}], samplesMissing,
+   *  samplesFilled, cancelled, seconds, notes}}
    */
   FILLED: 'filled',
   /**

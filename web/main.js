@@ -3,19 +3,19 @@
 // All state a test or a person may want to inspect is in window.gapfill.state (plain data, no DOM).
 import { Engine, CancelledError } from './engine.js';
 import { Messages } from './messages.js';
-import { createViewer, guessUpAxis, UNIT_TO_M } from './viewer.js';
-import { createTimeline } from './timeline.js';
+import { createViewer, UNIT_TO_M } from './viewer.js';
+import { createTimeline, ERROR_BINS } from './timeline.js';
 import { createPlot } from './plot.js';
 import { installFileInput } from './drop.js';
 import { saveBytes, zipFiles } from './download.js';
 import { renderFileList, fillAll, batchSummary } from './files.js';
 import { createPlayback } from './playback.js';
-import { renderReport, leftByReason, renderEvaluation, renderOptions, readOptions } from './panels.js';
+import { renderReport, gapErrorMm, leftByReason, renderEvaluation, renderOptions, readOptions } from './panels.js';
 import { createLesson, sampleToExplain } from './lesson/lesson.js';
 
 const $ = (id) => document.getElementById(id);
 const css = getComputedStyle(document.documentElement);
-const colours = Object.fromEntries(['measured', 'filled', 'missing', 'selected'].map((k) => [k, css.getPropertyValue(`--${k}`).trim()]));
+const colours = Object.fromEntries(['measured', 'filled', 'missing', 'selected', 'bone', 'warning'].map((k) => [k, css.getPropertyValue(`--${k}`).trim()]));
 const config = readConfig();
 
 const state = {
@@ -31,7 +31,8 @@ const state = {
   filled: false,
   report: null,
   evaluation: null,
-  frame: 0, playing: false, speed: 1, upAxis: 'z', selected: -1, trail: false,
+  body: null,                // the trial's links and up axis as core found them: {bones, components, unlinked, upAxis}
+  frame: 0, playing: false, speed: 1, upAxis: 'z', selected: -1, trail: false, bones: true,
   busy: null,                // null | 'load' | 'fill' | 'evaluate' | 'export' | 'batch'
   progress: { fraction: 0, stage: '' },
   downloads: [],             // [{name, size, format}]
@@ -41,6 +42,7 @@ const state = {
   restarts: 0,
 };
 let points = null, states = null;   // Float32Array(frames*markers*3), Uint8Array(frames*markers)
+let viewerBody = null;              // the 'loaded' reply's body (bones.h): links, up axis, capture volume
 
 const messages = new Messages($('messages'));
 state.messages = messages.log;
@@ -181,10 +183,16 @@ function applyLoaded(reply, { keepView = false } = {}) {
   state.filled = false;
   state.report = null;
   renderReport($('report'), null);
+  showUncertainty(null);
   if (!keepView || state.frame >= s.frames) state.frame = 0;
   $('scrub').max = String(Math.max(0, s.frames - 1));
+  const body = reply.body || null;
+  if (!keepView || body) {
+    viewerBody = body;
+    state.body = body && { bones: body.bones.length / 2, components: body.components, unlinked: body.unlinked, upAxis: body.upAxis };
+  }
   if (!keepView) {
-    state.upAxis = guessUpAxis(points, s.frames, state.markers, 1000 * (UNIT_TO_M[s.units] ?? 0.001));
+    state.upAxis = body ? body.upAxis : 'z';
     $('up-axis').value = state.upAxis;
     state.selected = pickFirstGapMarker();
   }
@@ -192,7 +200,7 @@ function applyLoaded(reply, { keepView = false } = {}) {
   plot.setData({ points, states, frames: s.frames, markers: state.markers, rate: s.rate, firstFrame: s.firstFrame || 0, units: s.units });
   if (viewer.ok) {
     if (keepView) viewer.setData(points, states);
-    else { viewer.setUpAxis(state.upAxis); viewer.setTrial({ points, states, frames: s.frames, markers: state.markers, units: s.units }); }
+    else { viewer.setUpAxis(state.upAxis); viewer.setTrial({ points, states, frames: s.frames, markers: state.markers, units: s.units, body }); }
   }
   selectMarker(state.selected, { reveal: true });
   setFrame(state.frame);
@@ -210,9 +218,27 @@ function applyFilled(reply) {
   plot.setData({ points, states, frames: state.frames, markers: state.markers, rate: state.summary.rate, firstFrame: state.summary.firstFrame || 0, units: state.summary.units });
   if (viewer.ok) viewer.setData(points, states);
   timeline.setSelected(state.selected);
+  showUncertainty(reply.report);
   renderReport($('report'), reply.report, state.labels, state.summary);
   renderSummary();
   refreshButtons();
+}
+
+// Each filled gap's estimated error: a ±2σ band in the plot (per frame, when the method gives σ), the gap's colour
+// in the overview (gapErrorMm) with its legend.
+function showUncertainty(report) {
+  const gaps = (report && report.gaps) || [];
+  plot.setUncertainty(gaps.filter((g) => g.sigmaMm).map((g) => ({ marker: g.marker, first: g.first, sigmaMm: g.sigmaMm })),
+    1000 * (UNIT_TO_M[state.summary ? state.summary.units : 'mm'] ?? 0.001));
+  const errors = gaps.map((g) => ({ marker: g.marker, first: g.first, last: g.last, errorMm: gapErrorMm(g) })).filter((g) => Number.isFinite(g.errorMm));
+  timeline.setErrors(errors);
+  const legend = $('error-legend');
+  legend.hidden = !errors.length;
+  legend.replaceChildren('estimated error:', ...ERROR_BINS.map((b, k) => {
+    const bin = Object.assign(document.createElement('span'), { className: 'bin', textContent: k < ERROR_BINS.length - 1 ? `≤ ${b.upToMm} mm` : `> ${ERROR_BINS[k - 1].upToMm} mm` });
+    bin.style.setProperty('--bin', b.colour);
+    return bin;
+  }));
 }
 
 function pickFirstGapMarker() {
@@ -245,6 +271,7 @@ function selectMarker(m, { reveal = false } = {}) {
 $('up-axis').addEventListener('change', (e) => { state.upAxis = e.target.value; if (viewer.ok) viewer.setUpAxis(state.upAxis); });
 $('follow-toggle').addEventListener('change', (e) => { if (viewer.ok) viewer.setFollow(e.target.checked); });
 $('trail-toggle').addEventListener('change', (e) => { state.trail = e.target.checked; if (viewer.ok) viewer.setTrail(state.trail); });
+$('bones-toggle').addEventListener('change', (e) => { state.bones = e.target.checked; if (viewer.ok) viewer.setBones(state.bones); });
 $('reset-view').addEventListener('click', () => { if (viewer.ok) viewer.resetView(); });
 $('gap-sort').addEventListener('change', (e) => timeline.setSort(e.target.value));
 $('plot-whole').addEventListener('click', () => plot.setRange(null));
@@ -529,14 +556,17 @@ if (config.serviceWorker && 'serviceWorker' in navigator && /^https?:$/.test(loc
 }
 
 // The page's public surface for tests and the curious: state is plain data; showLoaded displays a 'loaded' reply
-// without the engine (the views only: fill, export and validate need the engine and stay disabled).
+// and showFilled a 'filled' reply after it without the engine (the views only: fill, export and validate need the
+// engine and stay disabled); body is the trial's links as core sent them.
 window.gapfill = {
   state,
   bridge,
   views: { viewer, timeline, plot },
   get points() { return points; },
   get states() { return states; },
+  get body() { return viewerBody; },
   showLoaded(reply) { stop(); state.source = 'test hook'; applyLoaded(reply); },
+  showFilled(reply) { stop(); applyFilled(reply); },
   selectMarker, setFrame, play, stop,
   fillOptions,
   fill: runFill, undo: runUndo, download, evaluate: runEvaluate, cancel: () => bridge.cancel(),

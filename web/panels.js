@@ -66,6 +66,15 @@ export function leftByReason(report) {
   return [...by.values()].sort((a, b) => b.samples - a.samples);
 }
 
+// A gap's estimated error in mm: the method's own figure (auto's expected RMSE), else the root mean square of the
+// per-frame 1-σ estimates over the frames that have one; NaN when there is neither.
+export function gapErrorMm(g) {
+  if (Number.isFinite(g.estimatedErrorMm)) return g.estimatedErrorMm;
+  let sum = 0, n = 0;
+  for (const v of g.sigmaMm || []) if (Number.isFinite(v)) { sum += v * v; n++; }
+  return n ? Math.sqrt(sum / n) : NaN;
+}
+
 // The fill report: totals, then one row per gap (marker, frames, status, why not filled).
 export function renderReport(container, report, labels = [], summary = null) {
   container.replaceChildren();
@@ -88,10 +97,13 @@ export function renderReport(container, report, labels = [], summary = null) {
     el('td', { className: 'num', textContent: `${g.first + first}–${g.last + first}` }),
     el('td', { className: 'num', textContent: String(g.last - g.first + 1) }),
     el('td', { className: g.status === 'filled' ? 'status-filled' : g.status === 'not filled' ? 'status-not' : 'status-partly',
-      textContent: `${g.status}${Number.isFinite(g.estimatedErrorMm) ? ` (≈${g.estimatedErrorMm.toFixed(1)} mm)` : ''}` }),
+      textContent: g.status }),
+    el('td', { className: 'num error', textContent: Number.isFinite(gapErrorMm(g)) ? `±${gapErrorMm(g).toFixed(1)}` : '–' }),
     el('td', { className: 'left', textContent: stretches(g) })));
   container.append(el('div', { className: 'scroll' }, el('table', {},
-    el('thead', {}, el('tr', {}, ...['marker', 'frames', 'length', 'status', 'left missing'].map((h, i) => el('th', { className: i === 1 || i === 2 ? 'num' : '', textContent: h })))),
+    el('thead', {}, el('tr', {}, ...['marker', 'frames', 'length', 'status', 'error (mm)', 'left missing'].map((h, i) => el('th', {
+      className: i === 1 || i === 2 || i === 4 ? 'num' : '', textContent: h,
+      title: i === 4 ? 'The estimated error of the fill: the method\'s expected RMSE, or the RMS of its per-frame 1-σ estimate' : '' })))),
     el('tbody', {}, ...rows))));
 }
 

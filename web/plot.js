@@ -1,5 +1,7 @@
 // The selected marker's X, Y and Z over time: measured samples as a line in one colour, filled samples in the
-// filled colour, the gap regions shaded (red while missing, orange once filled). Canvas only; the visible range
+// filled colour, the gap regions shaded (red while missing, orange once filled), and around each filled sample
+// whose method estimated its error a band of ±2σ (σ: the 1-σ distance from the truth in mm, the report's
+// sigmaMm, drawn on each axis as it is: a conservative band, since one axis's share of a distance is smaller). Canvas only; the visible range
 // can be the whole trial or a window around a gap.
 import { prepareCanvas, niceStep } from './canvas.js';
 
@@ -18,7 +20,17 @@ export function createPlot(container, colours) {
   let marker = -1;
   let range = null;        // [first, last] frame indices shown; null = whole trial
   let frame = 0;
-  const stats = { lastDrawMs: 0, draws: 0 };
+  let uncertainty = [], unitsPerMm = 1;   // [{marker, first, sigmaMm}] of the last fill; trial units per mm
+  let sigma = null;                       // the selected marker's σ per frame (trial units), NaN where unknown
+  const stats = { lastDrawMs: 0, draws: 0, bandSamples: 0 };
+
+  function sigmaOf(m) {
+    if (!data || m < 0 || !uncertainty.some((g) => g.marker === m)) return null;
+    const out = new Float32Array(data.frames).fill(NaN);
+    for (const g of uncertainty)
+      if (g.marker === m) for (let k = 0; k < g.sigmaMm.length && g.first + k < data.frames; k++) out[g.first + k] = g.sigmaMm[k] * unitsPerMm;
+    return out;
+  }
 
   let width = 100;          // canvas width in CSS px, measured once per draw (reading layout per point is slow)
   function view() { return range || [0, data ? Math.max(1, data.frames - 1) : 1]; }
@@ -45,14 +57,16 @@ export function createPlot(container, colours) {
     const panelH = (h - TOP - BOTTOM - 2 * GAP) / 3;
     // Sample stride: at most about 2 samples per pixel (min/max preserved by drawing every sample when dense is cheap).
     const step = Math.max(1, Math.floor((hi - lo) / ((w - LEFT) * 2)));
+    let band = 0;
     for (let axis = 0; axis < 3; axis++) {
       const y0 = TOP + axis * (panelH + GAP);
       let vmin = Infinity, vmax = -Infinity;
       for (let f = lo; f <= hi; f++) {
         const v = points[(f * markers + marker) * 3 + axis];
         if (Number.isNaN(v)) continue;
-        if (v < vmin) vmin = v;
-        if (v > vmax) vmax = v;
+        const e = sigma && states[f * markers + marker] === 2 && Number.isFinite(sigma[f]) ? 2 * sigma[f] : 0;
+        if (v - e < vmin) vmin = v - e;
+        if (v + e > vmax) vmax = v + e;
       }
       if (!Number.isFinite(vmin)) { vmin = 0; vmax = 1; }
       if (vmax - vmin < 1e-9) { vmin -= 1; vmax += 1; }
@@ -74,6 +88,7 @@ export function createPlot(container, colours) {
       }
       ctx.strokeStyle = '#d9dde3';
       ctx.strokeRect(LEFT + 0.5, y0 + 0.5, w - LEFT - RIGHT - 1, panelH - 1);
+      if (sigma) band += drawBand(axis, lo, hi, step, yOf);
       // Lines: measured, then filled (each segment takes the colour of its later sample's state, so a filled run
       // is drawn joined to the measured samples on both sides).
       for (const want of [0, 2]) {
@@ -109,9 +124,31 @@ export function createPlot(container, colours) {
     const stepF = niceStep((hi - lo) / 6);
     for (let f = Math.ceil(lo / stepF) * stepF; f <= hi; f += stepF) ctx.fillText(String(f + data.firstFrame), xOf(f) - 8, h - 5);
     ctx.fillText(data.units, 6, h - 5);
+    stats.bandSamples = band / 3;
     placePlayhead();
     stats.lastDrawMs = performance.now() - t0;
     stats.draws++;
+  }
+
+  // The ±2σ band of each run of filled samples with a σ, as one filled polygon per run; returns the samples drawn.
+  function drawBand(axis, lo, hi, step, yOf) {
+    const { points, states, markers } = data;
+    const has = (f) => states[f * markers + marker] === 2 && Number.isFinite(sigma[f]) && !Number.isNaN(points[(f * markers + marker) * 3]);
+    let drawn = 0;
+    ctx.fillStyle = 'rgba(232,119,14,0.28)';
+    for (let f = lo; f <= hi;) {
+      if (!has(f)) { f++; continue; }
+      const run = [];
+      for (; f <= hi && has(f); f += step) run.push(f);
+      const v = (g) => points[(g * markers + marker) * 3 + axis];
+      ctx.beginPath();
+      run.forEach((g, k) => (k ? ctx.lineTo(xOf(g), yOf(v(g) + 2 * sigma[g])) : ctx.moveTo(xOf(g), yOf(v(g) + 2 * sigma[g]))));
+      for (let k = run.length - 1; k >= 0; k--) ctx.lineTo(xOf(run[k]), yOf(v(run[k]) - 2 * sigma[run[k]]));
+      ctx.closePath();
+      ctx.fill();
+      drawn += run.length;
+    }
+    return drawn;
   }
 
   function placePlayhead() {
@@ -125,8 +162,11 @@ export function createPlot(container, colours) {
 
   return {
     stats,
-    setData(d) { data = d; if (range && d && range[1] >= d.frames) range = null; draw(); },
-    setMarker(m) { marker = m; draw(); },
+    setData(d) { data = d; if (range && d && range[1] >= d.frames) range = null; sigma = sigmaOf(marker); draw(); },
+    setMarker(m) { marker = m; sigma = sigmaOf(m); draw(); },
+    // The last fill's per-frame estimates [{marker, first, sigmaMm: Float32Array}] (empty: none) and the trial's
+    // mm per unit.
+    setUncertainty(list, mmPerUnit = 1) { uncertainty = list || []; unitsPerMm = 1 / mmPerUnit; sigma = sigmaOf(marker); draw(); },
     // Shows [first, last] with some context either side; null: the whole trial.
     setRange(r) {
       if (!r || !data) { range = null; draw(); return; }

@@ -1,11 +1,19 @@
 // The gap overview: one row per marker, its gaps as bars over the whole trial (as in QTM's gap view), with the
-// number of gaps still missing and the missing fraction. Drawn on one canvas (never one DOM node per gap), so
+// number of gaps still missing and the missing fraction; a filled gap whose error the method estimated is coloured
+// by that estimate (ERROR_BINS), the others in the filled colour. Drawn on one canvas (never one DOM node per gap), so
 // 200 markers × 10,000 frames stay fast. Clicking a bar selects the marker and jumps to the gap.
 import { prepareCanvas, niceStep } from './canvas.js';
 
 const ROW = 16;            // px per marker row
 const LABEL_W = 190;       // px for label, gap count and percentage
 const HEAD = 18;           // px for the frame ruler
+
+// Colours of a filled gap by its estimated error in mm (the legend shows them): the last bin takes the rest.
+export const ERROR_BINS = [
+  { upToMm: 2, colour: '#1a9850' }, { upToMm: 5, colour: '#91cf60' }, { upToMm: 10, colour: '#fdae61' },
+  { upToMm: 20, colour: '#f46d43' }, { upToMm: Infinity, colour: '#a50026' },
+];
+export function errorColour(mm) { return ERROR_BINS.find((b) => mm <= b.upToMm).colour; }
 
 // Runs of each state per marker from states[f * markers + m] (0 measured, 1 missing, 2 filled).
 // Returns per marker {missing: [[first,last],...], filled: [[first,last],...], missingSamples, filledSamples}.
@@ -42,6 +50,7 @@ export function createTimeline(container, colours) {
   const ctx = canvas.getContext('2d');
 
   let data = null;   // {labels, frames, markers, rows (runs), gapsLoaded: counts per marker at load}
+  let errors = new Map();   // marker → [{first, last, errorMm}] of the last fill's gaps with an estimate
   let order = [];
   let sortKey = 'file';
   let selected = -1, frame = 0;
@@ -97,8 +106,12 @@ export function createTimeline(container, colours) {
       ctx.fillRect(0, y, w, ROW);
       ctx.fillStyle = '#e4e8ee';
       ctx.fillRect(LABEL_W, y + 3, barW, ROW - 6);
-      ctx.fillStyle = colours.filled;
-      for (const [a, b] of r.filled) ctx.fillRect(xOf(a), y + 2, Math.max(1.5, xOf(b + 1) - xOf(a)), ROW - 4);
+      const estimated = errors.get(m) || [];
+      for (const [a, b] of r.filled) {
+        const e = estimated.find((g) => g.first <= a && a <= g.last);
+        ctx.fillStyle = e ? errorColour(e.errorMm) : colours.filled;
+        ctx.fillRect(xOf(a), y + 2, Math.max(1.5, xOf(b + 1) - xOf(a)), ROW - 4);
+      }
       ctx.fillStyle = colours.missing;
       for (const [a, b] of r.missing) ctx.fillRect(xOf(a), y + 2, Math.max(1.5, xOf(b + 1) - xOf(a)), ROW - 4);
       ctx.fillStyle = '#1f2933';
@@ -157,6 +170,20 @@ export function createTimeline(container, colours) {
       draw();
     },
     clear() { data = null; order = []; draw(); },
+    // [{marker, first, last, errorMm}]: the gaps of the last fill with an estimated error (empty: none).
+    setErrors(list) {
+      errors = new Map();
+      for (const g of list || []) (errors.get(g.marker) || errors.set(g.marker, []).get(g.marker)).push(g);
+      if (data) draw();
+    },
+    // The colour each filled run is drawn in: [{marker, first, last, colour}] (for tests).
+    filledColours() {
+      if (!data) return [];
+      return data.rows.flatMap((r, m) => r.filled.map(([a, b]) => {
+        const e = (errors.get(m) || []).find((g) => g.first <= a && a <= g.last);
+        return { marker: m, first: a, last: b, colour: e ? errorColour(e.errorMm) : colours.filled };
+      }));
+    },
     setSort(key) { sortKey = key; sort(); draw(); },
     setSelected(m) { selected = m; if (data) draw(); },
     setFrame(f) { frame = f; placePlayhead(); },

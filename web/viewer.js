@@ -1,6 +1,10 @@
-// The 3D view: one InstancedMesh of spheres (one instance per marker), OrbitControls, a floor grid and axes that
-// follow the file's up axis. Filled samples are drawn in their own colour; still-missing markers are hidden
-// (instance scale 0). An optional trail shows the selected marker's path around the current frame.
+// The 3D view: one InstancedMesh of spheres (one instance per marker), the body's links (core's bones.h, sent
+// with the trial) as line segments, OrbitControls, a floor grid the size of the capture volume and axes that
+// follow the up axis (core's guess, or the user's). Filled samples are drawn in their own colour; still-missing
+// markers are hidden (instance scale 0), and so are their links; a link with a filled end whose length is
+// farther from its usual length than its tolerance is drawn in the warning colour. The camera fits the body at
+// load and follows it, smoothly, during playback. An optional trail shows the selected marker's path around the
+// current frame.
 //
 // Coordinates come in the trial's units (points[(f * markers + m) * 3 + axis]); the view works in metres.
 import * as THREE from 'three';
@@ -9,39 +13,14 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 export const UNIT_TO_M = { mm: 0.001, cm: 0.01, m: 1 };
 const TRAIL_FRAMES = 120;       // frames before and after the current one
 
-// Guesses the vertical axis ('z' or 'y'; x is never up in practice). First the floor: markers never go below it,
-// so along the vertical the lowest values (1st percentile) lie near 0 while something stands well above it; along a
-// horizontal axis the lab's origin is usually mid-volume and values go far negative. When that does not decide
-// (both or neither look like a floor), the spread of markers within a frame does: a standing or moving person is
-// taller (about 1.7 m) than wide (about 0.5 m). `mmPerUnit` converts the trial's units to mm.
-export function guessUpAxis(points, frames, markers, mmPerUnit = 1) {
-  const n = frames * markers;
-  const stride = Math.max(1, Math.floor(n / 50000));
-  const values = [[], [], []];
-  for (let i = 0; i < n; i += stride) {
-    if (Number.isNaN(points[i * 3])) continue;
-    for (let a = 0; a < 3; a++) values[a].push(points[i * 3 + a] * mmPerUnit);
-  }
-  const pct = (v, q) => { const s = [...v].sort((x, y) => x - y); return s[Math.min(s.length - 1, Math.floor(q * s.length))]; };
-  const floorLike = (a) => values[a].length > 0 && pct(values[a], 0.01) > -60 && pct(values[a], 0.01) < 150 && pct(values[a], 0.99) > 300;
-  const fy = floorLike(1), fz = floorLike(2);
-  if (fy !== fz) return fy ? 'y' : 'z';
+const FOLLOW_RATE = 0.15;        // share of the way to the body's centre the camera moves per frame shown
+const FOLLOW_SNAP_M = 1.5;      // a jump farther than this (scrubbing) is followed at once
 
-  const spreads = [[], [], []];
-  const step = Math.max(1, Math.floor(frames / 200));
-  for (let f = 0; f < frames; f += step) {
-    const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
-    let k = 0;
-    for (let m = 0; m < markers; m++) {
-      const i = (f * markers + m) * 3;
-      if (Number.isNaN(points[i])) continue;
-      k++;
-      for (let a = 0; a < 3; a++) { const v = points[i + a]; if (v < lo[a]) lo[a] = v; if (v > hi[a]) hi[a] = v; }
-    }
-    if (k >= 3) for (let a = 0; a < 3; a++) spreads[a].push(hi[a] - lo[a]);
-  }
-  const median = (v) => (v.length ? pct(v, 0.5) : 0);
-  return median(spreads[1]) > median(spreads[2]) * 1.15 ? 'y' : 'z';
+// Turns `group` so that the file's up axis ('x', 'y' or 'z') is three.js's +Y (right-handed: Z up → -90° about
+// X, X up → +90° about Z). The lesson's scene uses it too.
+export function applyUpAxis(group, upAxis) {
+  group.rotation.set(upAxis === 'z' ? -Math.PI / 2 : 0, 0, upAxis === 'x' ? Math.PI / 2 : 0);
+  group.updateMatrixWorld(true);
 }
 
 // A floor grid of `size` metres with `cell`-metre squares, made of cell-long segments rather than lines across the
@@ -115,8 +94,7 @@ export function createViewer(container, colours) {
   sun.position.set(3, 6, 2);
   scene.add(sun);
 
-  const grid = floorGrid(24, 0.5, 0x9aa6b4, 0x56616e);   // 0.5 m squares over 24 m × 24 m
-  scene.add(grid);
+  let grid = null;   // floorGrid over the capture volume (placeGrid)
   const axes = new THREE.AxesHelper(0.5);   // red X, green Y, blue Z of the file's frame (inside dataGroup)
 
   // The file's coordinates live in dataGroup; its rotation maps the file's up axis to three.js's +Y.
@@ -126,15 +104,16 @@ export function createViewer(container, colours) {
 
   const colour = {
     measured: new THREE.Color(colours.measured), filled: new THREE.Color(colours.filled),
-    selected: new THREE.Color(colours.selected),
+    selected: new THREE.Color(colours.selected), bone: new THREE.Color(colours.bone || '#c9d1db'),
+    warning: new THREE.Color(colours.warning || '#ff3b6b'),
   };
 
-  let mesh = null, trail = null, trailGeom = null;
-  let trial = null;        // {points, states, frames, markers, scale}
-  let frame = 0, selected = -1, showTrail = false, upAxis = 'z', follow = true;
-  let lastCentre = null;   // world position the camera followed at the last frame
+  let mesh = null, trail = null, trailGeom = null, bones = null, bonesGeom = null;
+  let trial = null;        // {points, states, frames, markers, scale, body}
+  let frame = 0, selected = -1, showTrail = false, showBones = true, upAxis = 'z', follow = true;
+  let followed = null;     // the world position the camera follows (smoothed body centre), null: not yet
   let pending = false;
-  const stats = { renders: 0, lastRenderMs: 0 };
+  const stats = { renders: 0, lastRenderMs: 0, bones: 0, warnings: 0, warned: [] };
   const raycaster = new THREE.Raycaster();
 
   function requestRender() {
@@ -152,46 +131,81 @@ export function createViewer(container, colours) {
 
   followContainerSize(container, renderer, camera, requestRender);
 
-  function applyUpAxis() {
-    dataGroup.rotation.set(upAxis === 'z' ? -Math.PI / 2 : 0, 0, 0);
-    dataGroup.updateMatrixWorld(true);
+  // World position of the sample at index i (points[i * 3 ...]) of the trial.
+  const tmp = new THREE.Vector3();
+  function world(points, i, out = tmp) {
+    return out.set(points[i * 3], points[i * 3 + 1], points[i * 3 + 2]).multiplyScalar(trial.scale).applyMatrix4(dataGroup.matrixWorld);
+  }
+
+  // The world box of the markers shown at frame f (empty when none is).
+  function bodyBox(f) {
+    const box = new THREE.Box3();
+    if (!trial) return box;
+    const { points, states, markers } = trial;
+    for (let m = 0; m < markers; m++) {
+      const i = f * markers + m;
+      if (states[i] === 1 || Number.isNaN(points[i * 3])) continue;
+      box.expandByPoint(world(points, i));
+    }
+    return box;
+  }
+
+  // The floor grid spans the capture volume (core's 1st–99th percentiles of every coordinate) plus half a metre
+  // each side, at its floor, in 0.5 m squares (1 m beyond 12 m).
+  function placeGrid() {
+    if (grid) { scene.remove(grid); grid.geometry.dispose(); grid.material.dispose(); grid = null; }
+    const body = trial && trial.body;
+    const box = new THREE.Box3();
+    if (body && body.low && body.high) {
+      for (const c of [0, 1, 2, 3, 4, 5, 6, 7]) {
+        const p = [0, 1, 2].map((a) => ((c >> a) & 1 ? body.high[a] : body.low[a]) * trial.scale);
+        box.expandByPoint(new THREE.Vector3(...p).applyMatrix4(dataGroup.matrixWorld));
+      }
+    }
+    if (box.isEmpty() || !Number.isFinite(box.min.x)) box.set(new THREE.Vector3(-2, 0, -2), new THREE.Vector3(2, 2, 2));
+    const span = Math.max(box.max.x - box.min.x, box.max.z - box.min.z) + 1;
+    const cell = span > 12 ? 1 : 0.5;
+    const size = Math.max(2, Math.ceil(span / (2 * cell)) * 2 * cell);
+    grid = floorGrid(size, cell, 0x9aa6b4, 0x56616e);
+    grid.position.set((box.min.x + box.max.x) / 2, box.min.y, (box.min.z + box.max.z) / 2);
+    grid.userData.size = size;
+    scene.add(grid);
   }
 
   // Points the camera at the body in the current frame (a walk can cover many metres: framing the whole trial
-  // would make markers specks) from a distance that shows it whole; the grid is centred under it.
+  // would make markers specks) from the distance at which the body's bounding sphere just fits the narrower of
+  // the two fields of view.
   function frameCamera() {
     if (!trial) return;
-    const { points, markers } = trial;
-    const box = new THREE.Box3();
-    const v = new THREE.Vector3();
-    const add = (f) => {
-      for (let m = 0; m < markers; m++) {
-        const i = (f * markers + m) * 3;
-        if (Number.isNaN(points[i])) continue;
-        v.set(points[i], points[i + 1], points[i + 2]).multiplyScalar(trial.scale).applyMatrix4(dataGroup.matrixWorld);
-        box.expandByPoint(v);
-      }
-    };
-    add(frame);
-    for (let f = 0; box.isEmpty() && f < trial.frames; f += Math.max(1, Math.floor(trial.frames / 50))) add(f);
+    let box = bodyBox(frame);
+    for (let f = 0; box.isEmpty() && f < trial.frames; f += Math.max(1, Math.floor(trial.frames / 50))) box = bodyBox(f);
     if (box.isEmpty()) box.set(new THREE.Vector3(-1, 0, -1), new THREE.Vector3(1, 2, 1));
     const centre = box.getCenter(new THREE.Vector3());
-    const size = box.getSize(new THREE.Vector3());
-    const radius = Math.max(0.8, size.length() / 2);
-    grid.position.set(centre.x, Math.min(0, box.min.y), centre.z);
+    const radius = Math.max(0.25, box.getSize(new THREE.Vector3()).length() / 2);
+    const vfov = THREE.MathUtils.degToRad(camera.fov);
+    const hfov = 2 * Math.atan(Math.tan(vfov / 2) * camera.aspect);
+    const distance = (radius / Math.sin(Math.min(vfov, hfov) / 2)) * 1.05;
+    const direction = new THREE.Vector3(1.6, 0.55, 2.6).normalize();
     controls.target.copy(centre);
-    lastCentre = null;
-    camera.position.set(centre.x + radius * 1.6, centre.y + radius * 0.7, centre.z + radius * 2.6);
-    camera.near = radius / 200;
-    camera.far = radius * 200;
+    followed = centre.clone();
+    camera.position.copy(centre).addScaledVector(direction, distance);
+    camera.near = distance / 200;
+    camera.far = distance * 200;
     camera.updateProjectionMatrix();
     controls.update();
     requestRender();
   }
 
+  function disposeOf(object) {
+    if (!object) return;
+    dataGroup.remove(object);
+    object.geometry.dispose();
+    object.material.dispose();
+  }
+
   function setTrial(t) {
-    if (mesh) { dataGroup.remove(mesh); mesh.geometry.dispose(); mesh.material.dispose(); mesh = null; }
-    if (trail) { dataGroup.remove(trail); trailGeom.dispose(); trail.material.dispose(); trail = null; }
+    disposeOf(mesh); disposeOf(trail); disposeOf(bones);
+    mesh = trail = trailGeom = bones = bonesGeom = null;
     if (!t) { trial = null; requestRender(); return; }
     const scale = UNIT_TO_M[t.units] ?? 0.001;
     trial = { ...t, scale };
@@ -211,7 +225,16 @@ export function createViewer(container, colours) {
     trail.frustumCulled = false;
     trail.scale.setScalar(scale);
     dataGroup.add(trail);
-    applyUpAxis();
+    const links = t.body && t.body.bones ? t.body.bones.length / 2 : 0;
+    bonesGeom = new THREE.BufferGeometry();
+    bonesGeom.setAttribute('position', new THREE.BufferAttribute(new Float32Array(Math.max(1, links) * 6), 3));
+    bonesGeom.setAttribute('color', new THREE.BufferAttribute(new Float32Array(Math.max(1, links) * 6), 3));
+    bones = new THREE.LineSegments(bonesGeom, new THREE.LineBasicMaterial({ vertexColors: true }));
+    bones.frustumCulled = false;
+    bones.scale.setScalar(scale);
+    dataGroup.add(bones);
+    applyUpAxis(dataGroup, upAxis);
+    placeGrid();
     frame = Math.min(frame, t.frames - 1);
     update();
     frameCamera();
@@ -246,28 +269,64 @@ export function createViewer(container, colours) {
       const c = m === selected ? colour.selected : st === 2 ? colour.filled : colour.measured;
       col[m * 3] = c.r; col[m * 3 + 1] = c.g; col[m * 3 + 2] = c.b;
     }
-    if (follow) followBody(cx / Math.max(1, nv), cy / Math.max(1, nv), cz / Math.max(1, nv), nv);
+    if (follow && nv) followBody(cx / nv, cy / nv, cz / nv);
     mesh.count = markers;
     mesh.instanceMatrix.needsUpdate = true;
     mesh.instanceColor.needsUpdate = true;
+    updateBones();
     updateTrail();
     requestRender();
   }
 
-  // Moves camera and target by how far the body's centre moved since the last frame (the orbit the user chose
-  // is kept), so a walk across the room stays in view.
-  const followTmp = new THREE.Vector3();
-  function followBody(x, y, z, n) {
-    if (n === 0) return;
-    followTmp.set(x, y, z).multiplyScalar(trial.scale).applyMatrix4(dataGroup.matrixWorld);
-    if (lastCentre) {
-      const dx = followTmp.x - lastCentre.x, dz = followTmp.z - lastCentre.z;
-      camera.position.x += dx; camera.position.z += dz;
-      controls.target.x += dx; controls.target.z += dz;
-      grid.position.x = Math.round(controls.target.x); grid.position.z = Math.round(controls.target.z);
-      controls.update();
+  // The links whose two ends are shown at this frame; a link with a filled end is in the warning colour when its
+  // length now is farther from its usual length than its tolerance (both from core, in the trial's units).
+  function updateBones() {
+    if (!bones) return;
+    let n = 0, warnings = 0;
+    const warned = [];
+    const body = trial.body;
+    if (showBones && body && body.bones) {
+      const { points, states, markers } = trial;
+      const pos = bonesGeom.attributes.position.array, cols = bonesGeom.attributes.color.array;
+      const base = frame * markers;
+      for (let k = 0; k < body.bones.length / 2; k++) {
+        const a = base + body.bones[2 * k], b = base + body.bones[2 * k + 1];
+        if (states[a] === 1 || states[b] === 1 || Number.isNaN(points[a * 3]) || Number.isNaN(points[b * 3])) continue;
+        const dx = points[a * 3] - points[b * 3], dy = points[a * 3 + 1] - points[b * 3 + 1], dz = points[a * 3 + 2] - points[b * 3 + 2];
+        const off = (states[a] === 2 || states[b] === 2) && Math.abs(Math.hypot(dx, dy, dz) - body.lengths[k]) > body.tolerances[k];
+        if (off) { warnings++; warned.push(k); }
+        const c = off ? colour.warning : colour.bone;
+        for (const [j, s] of [[0, a], [1, b]]) {
+          const o = (n * 2 + j) * 3;
+          pos[o] = points[s * 3]; pos[o + 1] = points[s * 3 + 1]; pos[o + 2] = points[s * 3 + 2];
+          cols[o] = c.r; cols[o + 1] = c.g; cols[o + 2] = c.b;
+        }
+        n++;
+      }
+      bonesGeom.attributes.position.needsUpdate = true;
+      bonesGeom.attributes.color.needsUpdate = true;
     }
-    lastCentre = followTmp.clone();
+    bonesGeom.setDrawRange(0, n * 2);
+    stats.bones = n;
+    stats.warnings = warnings;
+    stats.warned = warned;
+  }
+
+  // Moves camera and target towards the body's centre (the orbit the user chose is kept): FOLLOW_RATE of the
+  // way per frame shown, so markers appearing and vanishing in gaps do not shake the view, at once after a jump
+  // (scrubbing). Only horizontally: the body bobbing up and down as it walks would shake the view too.
+  const followTmp = new THREE.Vector3();
+  function followBody(x, y, z) {
+    followTmp.set(x, y, z).multiplyScalar(trial.scale).applyMatrix4(dataGroup.matrixWorld);
+    followTmp.y = controls.target.y;
+    if (!followed) { followed = followTmp.clone(); return; }
+    const jump = followed.distanceTo(followTmp) > FOLLOW_SNAP_M;
+    const next = jump ? followTmp.clone() : followed.clone().lerp(followTmp, FOLLOW_RATE);
+    const dx = next.x - followed.x, dz = next.z - followed.z;
+    camera.position.x += dx; camera.position.z += dz;
+    controls.target.x += dx; controls.target.z += dz;
+    controls.update();
+    followed = next;
   }
 
   function updateTrail() {
@@ -295,6 +354,27 @@ export function createViewer(container, colours) {
     trailGeom.setDrawRange(0, n * 2);
   }
 
+  // How the body at the current frame sits in the view: the bounding box of its markers projected to the screen,
+  // as shares of the view's width and height, and whether every marker shown is inside the view.
+  function framing() {
+    if (!trial) return null;
+    const { points, states, markers } = trial;
+    camera.updateMatrixWorld();
+    let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity, n = 0, inside = 0;
+    const v = new THREE.Vector3();
+    for (let m = 0; m < markers; m++) {
+      const i = frame * markers + m;
+      if (states[i] === 1 || Number.isNaN(points[i * 3])) continue;
+      world(points, i, v).project(camera);
+      n++;
+      if (Math.abs(v.x) <= 1 && Math.abs(v.y) <= 1 && v.z < 1) inside++;
+      x0 = Math.min(x0, v.x); x1 = Math.max(x1, v.x); y0 = Math.min(y0, v.y); y1 = Math.max(y1, v.y);
+    }
+    if (!n) return { markers: 0, inside: 0, width: 0, height: 0, share: 0 };
+    const width = (x1 - x0) / 2, height = (y1 - y0) / 2;
+    return { markers: n, inside, width, height, share: Math.max(width, height) };
+  }
+
   // Click (without dragging) on a marker selects it.
   let downAt = null;
   renderer.domElement.addEventListener('pointerdown', (e) => { downAt = [e.clientX, e.clientY]; });
@@ -320,16 +400,19 @@ export function createViewer(container, colours) {
     setFrame(f) { frame = f; update(); },
     setSelected(m) { selected = m; update(); },
     setTrail(on) { showTrail = on; update(); },
-    setFollow(on) { follow = on; lastCentre = null; update(); },
-    setUpAxis(a) { upAxis = a; applyUpAxis(); frameCamera(); },
+    setBones(on) { showBones = on; update(); },
+    setFollow(on) { follow = on; followed = null; update(); },
+    setUpAxis(a) { upAxis = a; applyUpAxis(dataGroup, upAxis); if (trial) { placeGrid(); update(); } frameCamera(); },
     get upAxis() { return upAxis; },
     resetView: frameCamera,
-    get camera() { return { position: camera.position.toArray(), target: controls.target.toArray(), grid: grid.position.toArray(), up: camera.up.toArray() }; },
+    framing,
+    get grid() { return grid ? { size: grid.userData.size, centre: grid.position.toArray() } : null; },
+    get camera() { return { position: camera.position.toArray(), target: controls.target.toArray(), up: camera.up.toArray() }; },
     renderNow: render,
     info() {
       const gl = renderer.getContext();
       const dbg = gl.getExtension('WEBGL_debug_renderer_info');
-      return { renderer: dbg ? gl.getParameter(dbg.UNMASKED_RENDERER_WEBGL) : 'unknown', visible: mesh ? countVisible() : 0 };
+      return { renderer: dbg ? gl.getParameter(dbg.UNMASKED_RENDERER_WEBGL) : 'unknown', visible: mesh ? countVisible() : 0, bones: stats.bones, warnings: stats.warnings };
     },
   };
   function countVisible() {

@@ -85,7 +85,8 @@ export function engineBuilt() {
 }
 
 // A generated trial as the worker's 'loaded' reply: `markers` markers on a body walking along X (Z up or Y up,
-// mm, 100 Hz), with gaps at known places (every third marker, `gapsPerMarker` each). Self-contained (no outer
+// mm, 100 Hz), with gaps at known places (every third marker, `gapsPerMarker` each). Its body (core's links, up
+// axis and capture volume) says the up axis it was made with, the extent of its points and no links. Self-contained (no outer
 // names), so the same function runs in Node and, as source text, inside the page.
 export function syntheticLoaded({ markers = 40, frames = 600, up = 'z', gapsPerMarker = 1, seed = 1 } = {}) {
   let s = seed;
@@ -123,12 +124,20 @@ export function syntheticLoaded({ markers = 40, frames = 600, up = 'z', gapsPerM
   }
   const labels = Array.from({ length: markers }, (_, m) => `M${String(m).padStart(3, '0')}`);
   const missing = gaps.reduce((n, g) => n + g.last - g.first + 1, 0);
+  const low = [Infinity, Infinity, Infinity], high = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < points.length; i++) {
+    const v = points[i];
+    if (Number.isNaN(v)) continue;
+    low[i % 3] = Math.min(low[i % 3], v); high[i % 3] = Math.max(high[i % 3], v);
+  }
   return {
     type: 'loaded', id: 1,
     summary: { name: 'generated.c3d', format: 'c3d', variant: 'generated in the test', markers: labels, fileLabels: labels,
       otherPoints: [], frames, firstFrame: 1, rate: 100, units: 'mm', analogChannels: 0, analogRate: 0,
       missingFraction: missing / (frames * markers), notes: [] },
     points, states, gaps,
+    body: { bones: new Uint32Array(0), lengths: new Float32Array(0), tolerances: new Float32Array(0), unlinked: [],
+      components: 0, upAxis: up, low, high },
   };
 }
 

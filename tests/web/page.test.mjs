@@ -134,7 +134,7 @@ test('the 3D view shows the markers measured at the current frame and hides the 
   await context.close();
 });
 
-test('the up axis is guessed from the data (Z up and Y up) and can be switched', async () => {
+test('the view takes the up axis core guessed (Z up and Y up) and the selector switches it', async () => {
   const { page, context } = await openPage(env.browser, `${env.server.url}index.html`);
   await showGenerated(page, { markers: 20, frames: 300, up: 'z' });
   assert.equal(await page.evaluate(() => window.gapfill.state.upAxis), 'z');

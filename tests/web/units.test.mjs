@@ -1,12 +1,11 @@
-// The page's pure functions, in Node (no browser): runs of sample states for the gap overview, the up-axis
-// guess, the zip of several results, and the hints under error messages.
+// The page's pure functions, in Node (no browser): runs of sample states for the gap overview, the estimated
+// error colours, the zip of several results, and the hints under error messages.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { unzipSync } from 'fflate';
 import { computeRuns } from '../../web/timeline.js';
 import { zipFiles } from '../../web/download.js';
 import { describeError } from '../../web/messages.js';
-import { guessUpAxis } from '../../web/viewer.js';
 import { syntheticLoaded } from './helpers.mjs';
 
 test('computeRuns lists missing and filled runs per marker, including runs that touch either end', () => {
@@ -28,29 +27,6 @@ test('computeRuns finds exactly the gaps of a generated trial', () => {
   const found = rows.flatMap((row, m) => row.missing.map(([first, last]) => ({ marker: m, first, last })));
   const key = (g) => `${g.marker}:${g.first}-${g.last}`;
   assert.deepEqual(found.map(key).sort(), r.gaps.map(key).sort());
-});
-
-test('the up axis is guessed as the axis of the body\'s height, Z up or Y up, despite gaps', () => {
-  for (const up of ['z', 'y']) {
-    const r = syntheticLoaded({ markers: 30, frames: 400, up, gapsPerMarker: 2 });
-    assert.equal(guessUpAxis(r.points, 400, 30), up);
-    const inMetres = r.points.map((v) => v / 1000);
-    assert.equal(guessUpAxis(inMetres, 400, 30, 1000), up);
-  }
-});
-
-test('the up axis of a body lying on the floor comes from the floor, not from its spread', () => {
-  // 20 markers lying along Y (1.7 m long, 0.3 m high above the floor), Z up; the lab origin is mid-volume.
-  const frames = 100, markers = 20, p = new Float32Array(frames * markers * 3);
-  for (let f = 0; f < frames; f++) for (let m = 0; m < markers; m++) {
-    const i = (f * markers + m) * 3;
-    p[i] = -900 + 3 * f + (m % 3) * 100; p[i + 1] = -2000 + m * 85; p[i + 2] = 20 + (m % 4) * 100 + (f % 7) * 20;
-  }
-  assert.equal(guessUpAxis(p, frames, markers), 'z');
-  // The same body with Y up (Z = -Y of before).
-  const q = new Float32Array(p.length);
-  for (let i = 0; i < p.length; i += 3) { q[i] = p[i]; q[i + 1] = p[i + 2]; q[i + 2] = -p[i + 1]; }
-  assert.equal(guessUpAxis(q, frames, markers), 'y');
 });
 
 test('zipFiles stores every result under a unique name, bytes unchanged', () => {

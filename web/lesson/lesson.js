@@ -9,7 +9,7 @@
 // the estimate, the error shown) for tests and the curious.
 import { EngineWorker } from '../engine_worker.js';
 import { Request } from '../protocol.js';
-import { guessUpAxis, UNIT_TO_M } from '../viewer.js';
+import { UNIT_TO_M } from '../viewer.js';
 import { createLessonScene } from './scene.js';
 import { STEPS, PALETTE, C } from './steps.js';
 import { dist, mix } from './vec.js';
@@ -169,13 +169,14 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     else if (e.key === 'Escape' && !standalone) close();
   }, true);
 
-  function takeTrial(loadedOrKnocked, summary, truthPoints) {
-    const s = summary;
+  // `loaded`: the load reply, whose body (core's links and up axis) the lesson draws.
+  function takeTrial(loadedOrKnocked, loaded, truthPoints) {
+    const s = loaded.summary;
     const frames = s.frames, markers = s.markers.length;
     trial = {
       summary: s, points: loadedOrKnocked.points, states: loadedOrKnocked.states, frames, markers, labels: s.markers,
-      rate: s.rate || 100, units: s.units, truthPoints,
-      upAxis: guessUpAxis(truthPoints || loadedOrKnocked.points, frames, markers, 1000 * (UNIT_TO_M[s.units] ?? 0.001)),
+      rate: s.rate || 100, units: s.units, truthPoints, bones: loaded.body ? loaded.body.bones : new Uint32Array(0),
+      upAxis: loaded.body ? loaded.body.upAxis : 'z',
     };
   }
 
@@ -212,7 +213,7 @@ export function createLesson({ createWorker, demo, host = document.body, standal
       const loaded = await b.load(file.name, bufferOf(file.bytes));
       const knocked = await b.request({ type: Request.KNOCKOUT, spec: DEMO_KNOCKOUT });
       if (gen !== generation) return;
-      takeTrial(knocked, loaded.summary, loaded.points);
+      takeTrial(knocked, loaded, loaded.points);
       const m = knocked.markers[0];
       let first = -1, last = -1;
       for (let f = 0; f < trial.frames; f++) {
@@ -237,7 +238,7 @@ export function createLesson({ createWorker, demo, host = document.body, standal
       const b = await engine();
       const loaded = await b.load(name, bufferOf(bytes));
       if (gen !== generation) return;
-      takeTrial(loaded, loaded.summary, null);
+      takeTrial(loaded, loaded, null);
       options = { ...fillOptions, method: 'gomes2021' };
       state.step = 1;
       await explainAt(marker, frame, gen);
@@ -402,6 +403,18 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     sc?.markers('markers', present, C.markers);
     count('markers', present.length);
     addLegend(C.markers, 'markers seen at this frame');
+    // The body's links at this frame, the explained marker's at the estimate shown.
+    const at = (m) => (m === r.marker ? shownEstimate : pos(m, r.frame));
+    const links = [];
+    for (let k = 0; k < trial.bones.length; k += 2) {
+      const a = at(trial.bones[k]), b = at(trial.bones[k + 1]);
+      if (a && b) links.push([a, b]);
+    }
+    if (links.length) {
+      sc?.segments('bone', links, C.bone);
+      count('bone', links.length);
+      addLegend(C.bone, 'links between markers that keep their distance');
+    }
     sc?.point('estimate', shownEstimate, C.estimate, 11);
     sc?.label(pass ? `${r.label} (${state.direction} estimate)` : `${r.label} (filled)`, shownEstimate, C.estimate, step === 5 ? -22 : 0);
     count('estimate');

@@ -8,7 +8,7 @@
 // what the browser tests read (not pixels).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { UNIT_TO_M, followContainerSize } from '../viewer.js';
+import { UNIT_TO_M, applyUpAxis, followContainerSize } from '../viewer.js';
 
 const V = (p) => new THREE.Vector3(p[0], p[1], p[2]);
 
@@ -112,6 +112,15 @@ export function createLessonScene(container) {
     return add(kind, mesh);
   }
 
+  // Thin line segments [[a, b], ...] in one colour (the body's links: many, and context only, so not rods).
+  function segments(kind, pairs, colour) {
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.Float32BufferAttribute(pairs.flat(2), 3));
+    const lines = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color: colour }));
+    lines.frustumCulled = false;
+    return add(kind, lines);
+  }
+
   // A solid rod from a to b of radius radiusMm (WebGL draws lines one pixel wide, so thickness needs geometry).
   function rod(kind, a, b, colour, radiusMm = 2, { opacity = 1 } = {}) {
     const va = V(a), vb = V(b);
@@ -178,8 +187,7 @@ export function createLessonScene(container) {
   function frame({ units, upAxis }, centre, radius) {
     scale = UNIT_TO_M[units] ?? 0.001;
     dataGroup.scale.setScalar(scale);
-    dataGroup.rotation.set(upAxis === 'y' ? 0 : -Math.PI / 2, 0, 0);
-    dataGroup.updateMatrixWorld(true);
+    applyUpAxis(dataGroup, upAxis);
     const c = V(centre).applyMatrix4(dataGroup.matrixWorld);
     const r = Math.max(0.002, radius * scale);
     controls.target.copy(c);
@@ -195,7 +203,7 @@ export function createLessonScene(container) {
     ok: true,
     scaleTo(radius) { sizeUnit = radius / 400; },
     renderer,
-    clear, point, markers, rod, polyline, shell, arrow, label, frame,
+    clear, point, markers, segments, rod, polyline, shell, arrow, label, frame,
     render: requestRender,
     renderNow: render,
     counts() {

@@ -15,7 +15,7 @@ import { sub, norm, dist, towards } from './vec.js';
 
 export const PALETTE = ['#4cc9f0', '#f72585', '#b5e48c', '#ffd166', '#c77dff', '#06d6a0', '#ff8c42', '#8ecae6', '#e9c46a', '#a8dadc'];
 export const C = { estimate: '#ff8c1a', truth: '#2ecc71', ukf: '#22d3ee', path: '#f5f7fa', resolved: '#ff4fd8', donor: '#ffd23f',
-  predicted: '#b388ff', forward: '#4e9cff', backward: '#ff5a5a', markers: '#8796a8' };
+  predicted: '#b388ff', forward: '#4e9cff', backward: '#ff5a5a', markers: '#8796a8', bone: '#5d6b7a' };
 const SUBSETS = ['123', '12', '13', '23', '1', '2', '3'];
 
 export const STEPS = [
