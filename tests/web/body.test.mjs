@@ -11,7 +11,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { site, sharedData, shots, openPage, dropFiles, idle, engineBuilt, siteAndBrowser } from './helpers.mjs';
+import { sharedData, shots, openPage, openDemo, dropFiles, idle, engineBuilt, siteAndBrowser } from './helpers.mjs';
 
 const built = engineBuilt();
 const noEngine = built ? false : 'build/web has no engine (wasm/worker.js + build/wasm/dist): build the wasm preset, then tools/build-web';
@@ -96,10 +96,9 @@ async function loadFile(page, file) {
 }
 
 test('the demo walker is drawn as one linked body, framed at load and after playback, on a grid of its capture volume', { skip: noEngine }, async (t) => {
-  if (!fs.existsSync(path.join(site, 'demo.c3d'))) { t.skip('the demo trial is not built (build/native/bin/gapfill-synth missing when tools/build-web ran)'); return; }
-  const { page, context, errors } = await openPage(env.browser, `${env.server.url}index.html`);
-  await page.click('#demo-button');
-  await page.waitForFunction(() => window.gapfill.state.summary && !window.gapfill.state.busy, null, { timeout: 60000 });
+  const opened = await openDemo(t, env.browser, `${env.server.url}index.html`);
+  if (!opened) return;
+  const { page, context, errors } = opened;
   await page.waitForTimeout(200);
   const atLoad = await page.evaluate(bodyFacts);
   assertOneBody(atLoad, 'demo');
@@ -257,10 +256,9 @@ test('a fill whose gaps carry σ: a ±2σ band in the plot, the gap coloured by 
 });
 
 test('a real gomes2021 fill of the demo draws the ±2σ band where the engine reports σ', { skip: noEngine }, async (t) => {
-  if (!fs.existsSync(path.join(site, 'demo.c3d'))) { t.skip('the demo trial is not built'); return; }
-  const { page, context, errors } = await openPage(env.browser, `${env.server.url}index.html`);
-  await page.click('#demo-button');
-  await page.waitForFunction(() => window.gapfill.state.summary && !window.gapfill.state.busy, null, { timeout: 60000 });
+  const opened = await openDemo(t, env.browser, `${env.server.url}index.html`);
+  if (!opened) return;
+  const { page, context, errors } = opened;
   await page.click('#fill-button');
   await page.waitForFunction(() => window.gapfill.state.filled, null, { timeout: 300000 });
   await idle(page);

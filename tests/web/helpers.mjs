@@ -79,6 +79,16 @@ export async function openPage(browser, url, { viewport = { width: 1440, height:
   return { context, page, errors, requests, consoleErrors };
 }
 
+// Opens the page and loads the demo trial with "Try a demo"; null, having skipped `t` and said why, when the
+// build made no demo trial.
+export async function openDemo(t, browser, url) {
+  if (!fs.existsSync(path.join(site, 'demo.c3d'))) { t.skip('the demo trial is not built (build/native/bin/gapfill-synth missing when tools/build-web ran)'); return null; }
+  const opened = await openPage(browser, url);
+  await opened.page.click('#demo-button');
+  await opened.page.waitForFunction(() => window.gapfill.state.summary && !window.gapfill.state.busy, null, { timeout: 60000 });
+  return opened;
+}
+
 // True when the site was built with an engine (worker.js + module) that starts in the page.
 export function engineBuilt() {
   return fs.existsSync(path.join(site, 'worker.js')) && fs.readdirSync(site).some((f) => /\.wasm$/.test(f) || /\.mjs$/.test(f));
