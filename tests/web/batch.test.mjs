@@ -71,3 +71,27 @@ test('a batch writes every file back in its own format under the engine\'s name'
   assert.deepEqual(errors, []);
   await context.close();
 });
+
+// One file is enough to see it: after "Fill all files" the trial on screen is the filled one (its samples filled,
+// Undo available), not the file as loaded again.
+test('after a batch the trial on screen shows its filled state', { skip: built ? false : 'build/web has no engine (build the wasm preset, then tools/build-web)' }, async (t) => {
+  const file = path.join(sharedData, FILES[0].file);
+  if (!fs.existsSync(file)) { t.skip(`../shared/data is absent (${sharedData}): needs ${FILES[0].file}`); return; }
+  const { page, context, errors } = await openPage(env.browser, `${env.server.url}index.html`);
+  await dropFiles(page, [{ name: path.basename(file), bytes: fs.readFileSync(file) }]);
+  await idle(page);
+  const missing = await page.evaluate(() => window.gapfill.states.reduce((n, s) => n + (s === 1), 0));
+  assert.ok(missing > 0, 'the trial has gaps to fill');
+  await page.selectOption('#method', 'linear');
+  await page.click('#batch-fill');
+  await page.waitForFunction(() => window.gapfill.state.busy === 'batch', null, { timeout: 5000 }).catch(() => {});
+  await idle(page, 600000);
+  const st = await page.evaluate(() => ({
+    filled: window.gapfill.state.filled, undo: !document.getElementById('undo-button').disabled,
+    filledSamples: window.gapfill.states.reduce((n, s) => n + (s === 2), 0),
+  }));
+  assert.deepEqual(st, { filled: true, undo: true, filledSamples: st.filledSamples });
+  assert.ok(st.filledSamples > 0, 'the views hold the filled samples');
+  assert.deepEqual(errors, []);
+  await context.close();
+});
