@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <initializer_list>
-#include <utility>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gapfill/formats.h"

@@ -31,7 +31,7 @@ const state = {
   filled: false,
   report: null,
   evaluation: null,
-  body: null,                // the trial's links and up axis as core found them: {bones, components, unlinked, upAxis}
+  body: null,                // what core found of the body: {bones (the number of links), components, unlinked, upAxis}
   frame: 0, playing: false, speed: 1, upAxis: 'z', selected: -1, trail: false, bones: true,
   busy: null,                // null | 'load' | 'fill' | 'evaluate' | 'export' | 'batch'
   progress: { fraction: 0, stage: '' },
@@ -42,7 +42,7 @@ const state = {
   restarts: 0,
 };
 let points = null, states = null;   // Float32Array(frames*markers*3), Uint8Array(frames*markers)
-let viewerBody = null;              // the 'loaded' reply's body (bones.h): links, up axis, capture volume
+let trialBody = null;               // the 'loaded' reply's body (bones.h): links, up axis, capture volume
 
 const messages = new Messages($('messages'));
 state.messages = messages.log;
@@ -188,7 +188,7 @@ function applyLoaded(reply, { keepView = false } = {}) {
   $('scrub').max = String(Math.max(0, s.frames - 1));
   const body = reply.body || null;
   if (!keepView || body) {
-    viewerBody = body;
+    trialBody = body;
     state.body = body && { bones: body.bones.length / 2, components: body.components, unlinked: body.unlinked, upAxis: body.upAxis };
   }
   if (!keepView) {
@@ -564,7 +564,7 @@ window.gapfill = {
   views: { viewer, timeline, plot },
   get points() { return points; },
   get states() { return states; },
-  get body() { return viewerBody; },
+  get body() { return trialBody; },
   showLoaded(reply) { stop(); state.source = 'test hook'; applyLoaded(reply); },
   showFilled(reply) { stop(); applyFilled(reply); },
   selectMarker, setFrame, play, stop,

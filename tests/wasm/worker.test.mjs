@@ -169,6 +169,8 @@ test('load, fill (linear), undo and export of a generated plain CSV give the exa
   assert.equal(filled.report.samplesFilled, 10);
   assert.deepEqual(filled.report.gaps.map((g) => [g.marker, g.first, g.last, g.status, g.filledSamples]),
                    [[1, 10, 19, 'filled', 10]]);
+  assert.equal(filled.report.gaps[0].sigmaMm, null, 'linear estimates no per-frame error');
+  assert.equal(filled.report.gaps[0].estimatedErrorMm, null);
   for (let f = 0; f < frames; f++)
     for (let m = 0; m < markers; m++) {
       const s = f * markers + m;
@@ -212,6 +214,16 @@ test('a real trial loads with its summary, NaN at missing samples and gaps match
   assert.ok(missing > 0, 'SOURCES.md: LACR and LMAI have small gaps');
   // SOURCES.md names them as the companion C3D does (LACR, LMAI); the TRC has the full names.
   assert.ok(loaded.gaps.some((g) => g.label === 'L.Acr') && loaded.gaps.some((g) => g.label === 'L.MAINInt'));
+  // The body core found (bones.h): links as marker index pairs with a length and a tolerance each, one connected
+  // graph over all 44 markers (tests/core/bones_test.cc has the rules), Z up, the capture volume.
+  const { body } = loaded;
+  assert.ok(body.bones instanceof Uint32Array && body.bones.length % 2 === 0 && body.bones.length > 0);
+  assert.ok(body.lengths instanceof Float32Array && body.lengths.length === body.bones.length / 2);
+  assert.ok(body.tolerances instanceof Float32Array && body.tolerances.length === body.bones.length / 2);
+  assert.ok(body.bones.every((m) => m < markers));
+  assert.ok(body.lengths.every((l) => l > 0) && body.tolerances.every((tol) => tol >= 10));
+  assert.deepEqual([body.unlinked, body.components, body.upAxis], [[], 1, 'z']);
+  for (let a = 0; a < 3; a++) assert.ok(body.low[a] < body.high[a]);
 });
 
 test('knockout, fill and metrics on a generated trial: linear recovers straight lines exactly', (t) => {
