@@ -48,7 +48,7 @@ struct DisjointSets {
 
 struct Pair {
   std::size_t a, b;
-  double variation, sd, weight;
+  double variation, sd, mean, weight;
 };
 
 // Per axis the 1st and 99th percentiles of the measured coordinates at `frames`.
@@ -129,7 +129,7 @@ Body FindBody(const Trial& trial, const BoneOptions& options) {
         const double sd = std::sqrt(std::max(0.0, sum2[k] / static_cast<double>(seen[k]) - mean * mean));
         if (!(mean > 0)) continue;
         const double variation = sd / mean;
-        if (variation <= options.max_variation) pairs.push_back({a, b, variation, sd, sd + options.length_weight * mean});
+        if (variation <= options.max_variation) pairs.push_back({a, b, variation, sd, mean, sd + options.length_weight * mean});
       }
   }
   // Steadiest and nearest first (BoneOptions::length_weight).
@@ -148,10 +148,13 @@ Body FindBody(const Trial& trial, const BoneOptions& options) {
       chosen.push_back(pairs[k]);
       ++degree[pairs[k].a], ++degree[pairs[k].b];
     }
+  std::vector<double> reach(n, 0.0);  // each marker's longest tree link (mean distance)
+  for (const Pair& p : chosen) reach[p.a] = std::max(reach[p.a], p.mean), reach[p.b] = std::max(reach[p.b], p.mean);
   std::vector<std::size_t> extras(n, 0);
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const Pair& p = pairs[k];
     if (in_tree[k] || p.variation > options.extra_max_variation) continue;
+    if (p.mean > options.extra_max_reach * std::max(reach[p.a], reach[p.b])) continue;
     if (degree[p.a] >= options.max_degree || degree[p.b] >= options.max_degree) continue;
     if (extras[p.a] >= options.extra_links && extras[p.b] >= options.extra_links) continue;
     chosen.push_back(p);

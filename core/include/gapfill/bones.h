@@ -35,8 +35,11 @@ struct BoneOptions {
   // Beyond the spanning tree, each marker's next most rigid partners are linked too, up to this many per marker,
   // while both ends have fewer than max_degree links and the pair varies at most extra_max_variation (markers
   // of one segment: under 5 % on the shared trials): a segment reads as a triangle or a chain, not a star.
+  // An extra link is also at most extra_max_reach times as long as the longer of its ends' longest tree link:
+  // two markers far apart can keep their distance by chance (a toe and a temple through a walk's stance).
   std::size_t extra_links = 2;
   double extra_max_variation = 0.05;
+  double extra_max_reach = 1.5;
   std::size_t max_degree = 4;
   // Frames read (evenly spread over the trial): the distances' statistics settle long before, and the cost is
   // frames × markers² / 2.
