@@ -104,11 +104,16 @@ bool RunCandidate(const Candidate& c, Trial& trial, const std::vector<Gap>& gaps
 //    best-ranked of those that agree with another writes it (a candidate alone against two that concur has most
 //    likely carried the marker off with the wrong donors, which no distance check can see: a limb turned about
 //    its one measured partner, a pelvis marker mirrored through its neighbours);
-//  - exactly two filled it and they disagree: then neither does (kDisagree). Which of two is right the data do not
-//    say, and the sample is left rather than guessed.
+//  - exactly two filled it, they disagree and lie more than kDisagreementMm apart: then neither does (kDisagree).
+//    Which of two is right the data do not say, and the sample is left rather than guessed. The 100 mm: the two
+//    estimates of the samples this catches on the real occlusions lie hundreds of millimetres apart, and leaving
+//    every disagreement instead (no such bound) left 2.6 (middle) to 4.8 (edge) times as many samples of the
+//    paper's knock-outs and raised auto's mean there from 1.89 to 2.19 cm, with no fewer implausible samples on
+//    the real occlusions (docs/results.md).
 // Returns kNone when offered is empty.
 constexpr double kAgreement = 4.0;
 constexpr double kAgreementFloorMm = 5.0;
+constexpr double kDisagreementMm = 100.0;
 constexpr std::size_t kNone = static_cast<std::size_t>(-1), kDisagree = static_cast<std::size_t>(-2);
 std::size_t Consensus(const std::vector<Trial>& filled, const std::vector<std::size_t>& offered,
                       const std::vector<double>& rank, std::size_t f, std::size_t m, double mm_per_unit) {
@@ -120,7 +125,12 @@ std::size_t Consensus(const std::vector<Trial>& filled, const std::vector<std::s
     return mm_per_unit * (comparators::Position(filled[a], f, m) - comparators::Position(filled[b], f, m)).norm() <=
            limit_mm;
   };
-  if (offered.size() == 2) return agree(offered[0], offered[1]) ? offered.front() : kDisagree;
+  if (offered.size() == 2) {
+    const double apart_mm =
+        mm_per_unit *
+        (comparators::Position(filled[offered[0]], f, m) - comparators::Position(filled[offered[1]], f, m)).norm();
+    return apart_mm <= kDisagreementMm || agree(offered[0], offered[1]) ? offered.front() : kDisagree;
+  }
   std::vector<std::uint8_t> agrees(offered.size(), 0);
   bool any = false;
   for (std::size_t a = 0; a < offered.size(); ++a)
