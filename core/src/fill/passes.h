@@ -88,10 +88,33 @@ struct MotionDonor {
   Eigen::Vector3d step = Eigen::Vector3d::Zero();
 };
 
+// One frame problem of a pass as it was solved, for an observer (the references live until the observer returns).
+struct ObservedProblem {
+  std::size_t frame;
+  const std::vector<std::size_t>& group;            // the problem's variable markers (variable v is group[v])
+  const std::vector<ReconstructionSet>& sets;       // R_i(f) of every marker estimated at this frame (§3.2.1)
+  const FrameProblem& problem;                      // every term, as solved
+  const std::vector<std::size_t>& distance_markers; // j of each problem.distances[k]
+  const std::vector<MotionDonor>& donors;           // h of each problem.motions[k]
+  const Eigen::VectorXd& start;                     // the initial guess (UKF predictions, or rigid targets)
+  const Eigen::VectorXd& solution;                  // the solver's result (the start when not solved)
+  bool solved;                                      // false: no residual at all, the UKF prediction stands (§6.3)
+  const SolveTrace* trace;                          // the solve's record where Traces asked for it and it solved
+};
+
+// Looks at a pass's frame problems: Solved is called once per frame problem, after its solve and before the pass
+// writes the estimates. Observing changes nothing in the pass.
+class PassObserver {
+ public:
+  virtual ~PassObserver() = default;
+  // Asked before the solve: whether to record its SolveTrace for Solved (recording costs a copy per iterate).
+  virtual bool Traces(std::size_t frame, const std::vector<std::size_t>& group) = 0;
+  virtual void Solved(const ObservedProblem& problem) = 0;
+};
+
 // A look into one sample of a pass (the explain API): set frame and marker, pass it to RunPass, and where the pass
-// estimates that sample it records the frame problem exactly as it was solved. Recording changes nothing in the
-// pass.
-struct PassProbe {
+// estimates that sample it records the frame problem exactly as it was solved.
+struct PassProbe : PassObserver {
   std::size_t frame = 0, marker = 0;     // in: the sample to look into
   bool reached = false;                  // out: the pass estimated it; the fields below are set
   std::vector<std::size_t> group;        // the problem's variable markers (variable v is group[v])
@@ -103,15 +126,18 @@ struct PassProbe {
   Eigen::VectorXd start, solution;       // the initial guess (UKF predictions) and the solver's result
   bool solved = false;                   // false: no residual at all, the UKF prediction stands (§6.3)
   SolveTrace trace;                      // when solved
+
+  bool Traces(std::size_t frame, const std::vector<std::size_t>& group) override;
+  void Solved(const ObservedProblem& problem) override;
 };
 
 // Runs one pass from the first frame of `direction` through `stop_frame` (inclusive; frames beyond it cannot
 // change what the pass gives up to it, so a caller stops where the last gap it needs ends). `aux` holds A_i
-// (§3.1.1). Calls progress.Update(begin + (end − begin)·done, stage) once per frame and returns false, at once,
-// when that asks to stop.
+// (§3.1.1). Reports progress through progress.Sub(begin, end), once per frame, and returns false, at once, when
+// that asks to stop. `observer` (may be null) sees every frame problem.
 bool RunPass(const Trial& trial, const std::vector<std::vector<std::size_t>>& aux, Direction direction,
              std::size_t stop_frame, const PassSettings& settings, SharedGain& gain, Progress& progress,
-             std::string_view stage, double begin, double end, PassResult& result, PassProbe* probe = nullptr);
+             std::string_view stage, double begin, double end, PassResult& result, PassObserver* observer = nullptr);
 
 // The weight of the backward estimate at `frame` of a gap (the forward one gets 1 − w): a logistic curve of the
 // position t ∈ [0, 1] across the gap (t = 0 at its first frame, 1 at its last, ½ for a one-frame gap) with slope
