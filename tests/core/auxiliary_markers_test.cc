@@ -1,5 +1,5 @@
 // A_i (§3.1.1): markers whose distance SD is below d_thr, lowest first, at most a_thr.
-#include "fill/auxiliary_markers.h"
+#include "fill/gomes2021/auxiliary_markers.h"
 
 #include <algorithm>
 #include <cmath>

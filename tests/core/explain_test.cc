@@ -8,9 +8,9 @@
 
 #include "gapfill/error.h"
 #include "gapfill/fill.h"
-#include "fill/auxiliary_markers.h"
-#include "fill/frame_problem.h"
-#include "fill/passes.h"
+#include "fill/gomes2021/auxiliary_markers.h"
+#include "fill/gomes2021/frame_problem.h"
+#include "fill/gomes2021/passes.h"
 #include "body_trial.h"
 #include "synthetic.h"
 #include "gtest/gtest.h"

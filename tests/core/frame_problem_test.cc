@@ -1,6 +1,6 @@
 // The frame problem (§3.2.2): residuals of Eqs. 5, 8, 9, their Jacobians, the soft-L1 robustification, and the
 // minimiser against ceres::Solve with SoftLOneLoss.
-#include "fill/frame_problem.h"
+#include "fill/gomes2021/frame_problem.h"
 
 #include <cmath>
 

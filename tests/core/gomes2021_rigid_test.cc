@@ -3,8 +3,8 @@
 #include <cmath>
 #include <vector>
 
-#include "fill/auxiliary_markers.h"
-#include "fill/passes.h"
+#include "fill/gomes2021/auxiliary_markers.h"
+#include "fill/gomes2021/passes.h"
 #include "gapfill/fill.h"
 #include "gapfill/gaps.h"
 #include "comparator_checks.h"

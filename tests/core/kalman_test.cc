@@ -1,5 +1,5 @@
 // The UKF (§3.1.2): the shared-gain form used by the passes equals FilterPy's sigma-point UKF step for step.
-#include "fill/kalman.h"
+#include "fill/gomes2021/kalman.h"
 
 #include <cmath>
 

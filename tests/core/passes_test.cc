@@ -1,9 +1,9 @@
 // One pass (§3.2 frame by frame, §3.3) and the sigmoid fusion weight (§4.3).
-#include "fill/passes.h"
+#include "fill/gomes2021/passes.h"
 
 #include <cmath>
 
-#include "fill/auxiliary_markers.h"
+#include "fill/gomes2021/auxiliary_markers.h"
 #include "synthetic.h"
 #include "gtest/gtest.h"
 

@@ -1,5 +1,5 @@
 // R_i(f) and the joint problems (§3.2.1, §3.2.2), checked against the paper's Table 1.
-#include "fill/reconstruction_sets.h"
+#include "fill/gomes2021/reconstruction_sets.h"
 
 #include "gtest/gtest.h"
 

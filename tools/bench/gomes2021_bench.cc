@@ -23,8 +23,8 @@
 #include <string>
 
 #include "body_trial.h"
-#include "fill/auxiliary_markers.h"
-#include "fill/passes.h"
+#include "fill/gomes2021/auxiliary_markers.h"
+#include "fill/gomes2021/passes.h"
 #include "gapfill/fill.h"
 #include "gapfill/formats.h"
 #include "parallel_fill.h"

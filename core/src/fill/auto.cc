@@ -39,7 +39,7 @@
 #include <string>
 #include <vector>
 
-#include "comparator_util.h"
+#include "fill/comparators/comparator_util.h"
 #include "methods.h"
 #include "plausibility.h"
 

@@ -14,7 +14,7 @@
 
 #include "gapfill/error.h"
 #include "gapfill/gaps.h"
-#include "gomes2021.h"
+#include "fill/gomes2021/gomes2021.h"
 #include "guarded_fill.h"
 
 namespace gapfill {

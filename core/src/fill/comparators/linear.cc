@@ -1,6 +1,6 @@
 // linear: straight-line interpolation between the valid samples on either side of a gap. The simplest
 // comparator; it cannot fill a gap that touches the first or last frame (no second end to interpolate to).
-#include "methods.h"
+#include "fill/methods.h"
 
 namespace gapfill {
 namespace {

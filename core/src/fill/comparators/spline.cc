@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "comparator_util.h"
-#include "methods.h"
+#include "fill/methods.h"
 
 namespace gapfill {
 namespace {

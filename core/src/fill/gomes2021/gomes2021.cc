@@ -8,7 +8,7 @@
 #include "gomes2021.h"
 
 #include "auxiliary_markers.h"
-#include "methods.h"
+#include "fill/methods.h"
 
 namespace gapfill {
 namespace gomes {

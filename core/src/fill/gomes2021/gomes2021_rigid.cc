@@ -3,7 +3,7 @@
 // RigidPrediction). Everything else is gomes2021's: auxiliary markers, UKF, passes, fusion. docs/algorithm.md,
 // "gomes2021_rigid", lists every choice.
 #include "gomes2021.h"
-#include "methods.h"
+#include "fill/methods.h"
 
 namespace gapfill {
 MethodInfo Gomes2021RigidMethod() {

@@ -28,7 +28,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "comparator_util.h"
-#include "methods.h"
+#include "fill/methods.h"
 
 namespace gapfill {
 namespace {

@@ -5,7 +5,7 @@
 #include <limits>
 #include <numeric>
 
-#include "comparator_util.h"
+#include "fill/comparators/comparator_util.h"
 #include "frame_problem.h"
 #include "reconstruction_sets.h"
 
