@@ -6,6 +6,8 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
+#include "fill/running_stats.h"
+
 namespace gapfill::comparators {
 
 bool PresentThroughout(const Trial& trial, std::size_t marker, std::size_t first, std::size_t last) {
@@ -15,19 +17,13 @@ bool PresentThroughout(const Trial& trial, std::size_t marker, std::size_t first
 }
 
 double DistanceSd(const Trial& trial, std::size_t a, std::size_t b) {
-  // Welford's running mean and variance: one pass, no cancellation for long trials far from the origin.
-  std::size_t n = 0;
-  double mean = 0.0, m2 = 0.0;
+  RunningStats d_ab;
   for (std::size_t f = 0; f < trial.frames; ++f) {
     if (!trial.present(f, a) || !trial.present(f, b)) continue;
-    const double d = (Position(trial, f, a) - Position(trial, f, b)).norm();
-    ++n;
-    const double delta = d - mean;
-    mean += delta / static_cast<double>(n);
-    m2 += delta * (d - mean);
+    d_ab.Add((Position(trial, f, a) - Position(trial, f, b)).norm());
   }
-  if (n < 2) return std::numeric_limits<double>::quiet_NaN();
-  return std::sqrt(m2 / static_cast<double>(n - 1));
+  if (d_ab.count() < 2.0) return std::numeric_limits<double>::quiet_NaN();
+  return std::sqrt(d_ab.sample_variance());
 }
 
 std::vector<double> DistanceSds(const Trial& trial, std::size_t target) {

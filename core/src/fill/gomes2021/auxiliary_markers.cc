@@ -4,14 +4,15 @@
 #include <cmath>
 #include <utility>
 
+#include "fill/running_stats.h"
+
 namespace gapfill::gomes {
 
 std::vector<std::vector<std::size_t>> FindAuxiliaryMarkers(const Trial& source, std::size_t max_markers,
                                                            double max_distance_sd) {
   const std::size_t n = source.markers();
-  // Welford's running mean and M2 per unordered pair (i < j), row-major over i: numerically stable for the
-  // long trials (thousands of frames of distances near 1 m) where the naive sum of squares loses digits.
-  std::vector<double> count(n * n, 0.0), mean(n * n, 0.0), m2(n * n, 0.0);
+  // The statistics of d_ij per unordered pair (i < j), row-major over i.
+  std::vector<RunningStats> stats(n * n);
   for (std::size_t f = 0; f < source.frames; ++f) {
     for (std::size_t i = 0; i < n; ++i) {
       if (!source.present(f, i)) continue;
@@ -21,11 +22,7 @@ std::vector<std::vector<std::size_t>> FindAuxiliaryMarkers(const Trial& source, 
         const double* b = source.at(f, j);
         const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
         const double d = std::sqrt(dx * dx + dy * dy + dz * dz);  // d_ij(f)
-        const std::size_t k = i * n + j;
-        count[k] += 1.0;
-        const double delta = d - mean[k];
-        mean[k] += delta / count[k];
-        m2[k] += delta * (d - mean[k]);
+        stats[i * n + j].Add(d);
       }
     }
   }
@@ -34,9 +31,9 @@ std::vector<std::vector<std::size_t>> FindAuxiliaryMarkers(const Trial& source, 
     std::vector<std::pair<double, std::size_t>> candidates;  // (SD of d_ij, j)
     for (std::size_t j = 0; j < n; ++j) {
       if (j == i) continue;
-      const std::size_t k = std::min(i, j) * n + std::max(i, j);
-      if (count[k] < 2.0) continue;
-      const double sd = std::sqrt(m2[k] / count[k]);
+      const RunningStats& pair = stats[std::min(i, j) * n + std::max(i, j)];
+      if (pair.count() < 2.0) continue;
+      const double sd = pair.sd();
       if (sd < max_distance_sd) candidates.emplace_back(sd, j);
     }
     std::sort(candidates.begin(), candidates.end());  // by SD, then by index: a total order, so deterministic

@@ -10,6 +10,7 @@
 
 #include "gapfill/error.h"
 #include "gomes2021.h"
+#include "fill/running_stats.h"
 
 namespace gapfill {
 namespace {
@@ -29,19 +30,16 @@ std::string Sample(const Trial& trial, std::size_t marker, std::size_t frame) {
 std::vector<ExplainedAuxiliary> AuxiliaryOf(const Trial& source, std::size_t i, const std::vector<std::size_t>& aux) {
   std::vector<ExplainedAuxiliary> out;
   for (std::size_t j : aux) {
-    double n = 0.0, mean = 0.0, m2 = 0.0;  // Welford
+    RunningStats d_ij;
     for (std::size_t f = 0; f < source.frames; ++f) {
       if (!source.present(f, i) || !source.present(f, j)) continue;
       const double* a = source.at(f, std::min(i, j));
       const double* b = source.at(f, std::max(i, j));
       const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
       const double d = std::sqrt(dx * dx + dy * dy + dz * dz);  // d_ij(f)
-      n += 1.0;
-      const double delta = d - mean;
-      mean += delta / n;
-      m2 += delta * (d - mean);
+      d_ij.Add(d);
     }
-    out.push_back({j, mean, n > 0.0 ? std::sqrt(m2 / n) : 0.0});
+    out.push_back({j, d_ij.mean(), d_ij.sd()});
   }
   return out;
 }

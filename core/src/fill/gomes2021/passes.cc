@@ -6,30 +6,19 @@
 #include <numeric>
 
 #include "fill/comparators/comparator_util.h"
+#include "fill/running_stats.h"
 #include "frame_problem.h"
 #include "reconstruction_sets.h"
 
 namespace gapfill::gomes {
 namespace {
 
-// Welford's running mean and population variance (ddof = 0, as numpy's std).
-struct Running {
-  double n = 0.0, mean = 0.0, m2 = 0.0;
-  void Add(double v) {
-    n += 1.0;
-    const double delta = v - mean;
-    mean += delta / n;
-    m2 += delta * (v - mean);
-  }
-  double sd() const { return n > 0.0 ? std::sqrt(m2 / n) : 0.0; }
-};
-
 // The statistics of one ordered pair (i, j), j ∈ A_i, over the frames processed so far in the pass.
 struct PairStats {
-  Running distance;  // d_ij: μ_dij(f), σ_dij(f) (Eq. 5)
-  Running ratio;     // ‖v_i‖/‖v_j‖: μ_vi/vj(f), σ_vi/vj(f) (Eqs. 6, 8)
-  Running miss2;     // ‖m_i(f) − pp_i(f)‖² of Eq. 7 at frames where i was measured: the movement equation's
-                     // own error, which floors Eq. 8's scale (see docs/algorithm.md, principle 2)
+  RunningStats distance;  // d_ij: μ_dij(f), σ_dij(f) (Eq. 5)
+  RunningStats ratio;     // ‖v_i‖/‖v_j‖: μ_vi/vj(f), σ_vi/vj(f) (Eqs. 6, 8)
+  RunningStats miss2;     // ‖m_i(f) − pp_i(f)‖² of Eq. 7 at frames where i was measured: the movement equation's
+                          // own error, which floors Eq. 8's scale (see docs/algorithm.md, principle 2)
 };
 
 Eigen::Vector3d Point(const std::vector<double>& xyz, std::size_t sample) {
@@ -381,12 +370,12 @@ void Pass::BuildFrameProblem(std::size_t f, const std::vector<std::size_t>& grou
     // Principles 1 and 3 (Eqs. 5, 9): one term per j ∈ R_i(f) with statistics so far.
     for (std::size_t j : r.markers) {
       const PairStats& p = PairOf(i, j);
-      if (p.distance.n < 1.0 || !(p.distance.mean > 0.0)) continue;
+      if (p.distance.count() < 1.0 || !(p.distance.mean() > 0.0)) continue;
       PointRef ref;
       ref.variable = VariableOf(group, j);
       if (ref.variable < 0)  // measured, or solved this frame, or else the filter's prediction
         ref.position = present_[f * n + j] ? Point(result_.xyz, f * n + j) : prediction_[j];
-      problem_.distances.push_back({static_cast<int>(v), ref, p.distance.mean, std::max(p.distance.sd(), eps)});
+      problem_.distances.push_back({static_cast<int>(v), ref, p.distance.mean(), std::max(p.distance.sd(), eps)});
       distance_markers_.push_back(j);
     }
     // Principle 2 (Eqs. 6–8): h ∈ R_i(f) with the lowest σ_vi/vh(f) among those whose position at f is known
@@ -398,7 +387,7 @@ void Pass::BuildFrameProblem(std::size_t f, const std::vector<std::size_t>& grou
       if (VariableOf(group, j) >= 0 || !present_[prev * n + j]) continue;
       if (at_[j] == MarkerAt::kToEstimate && !solved_[j]) continue;
       const PairStats& p = PairOf(i, j);
-      if (p.ratio.n < 2.0) continue;
+      if (p.ratio.count() < 2.0) continue;
       if (!best || p.ratio.sd() < best->ratio.sd()) {
         best = &p;
         h = j;
@@ -408,15 +397,15 @@ void Pass::BuildFrameProblem(std::size_t f, const std::vector<std::size_t>& grou
     const Eigen::Vector3d step_h = Point(result_.xyz, f * n + h) - Point(result_.xyz, prev * n + h);  // v_h dt
     MotionTerm motion;
     motion.marker = static_cast<int>(v);
-    motion.target = Point(result_.xyz, prev * n + i) + best->ratio.mean * step_h;  // Eqs. 6, 7
+    motion.target = Point(result_.xyz, prev * n + i) + best->ratio.mean() * step_h;  // Eqs. 6, 7
     // ‖v_h‖·σ_vi/vh·dt (Eq. 8), floored by the RMS error the movement equation made when i was measured and by
     // the measurement error of pp_i itself: three positions known to ε each, so ε·√(1 + 2μ²).
-    const double mu = best->ratio.mean;
-    const double own = std::max({step_h.norm() * best->ratio.sd(), std::sqrt(best->miss2.mean),
+    const double mu = best->ratio.mean();
+    const double own = std::max({step_h.norm() * best->ratio.sd(), std::sqrt(best->miss2.mean()),
                                  eps * std::sqrt(1.0 + 2.0 * mu * mu)});
     motion.scale = std::sqrt(own * own + std::min(variance_[i], 1e8 * eps * eps));
     problem_.motions.push_back(motion);
-    donors_.push_back({h, best->ratio.mean, best->ratio.sd(), step_h});
+    donors_.push_back({h, best->ratio.mean(), best->ratio.sd(), step_h});
   }
   // The fourth principle (gomes2021_rigid); where it exists its prediction is also the initial guess.
   for (std::size_t v = 0; settings_.rigid_principle && v < group.size(); ++v) {
@@ -483,9 +472,9 @@ void Pass::AccumulateStatistics(std::size_t f) {
       p.distance.Add((pi - Point(result_.xyz, f * n + j)).norm());
       if (!moved_i || !present_[prev * n + j]) continue;
       const Eigen::Vector3d step_j = Point(result_.xyz, f * n + j) - Point(result_.xyz, prev * n + j);
-      if (p.ratio.n >= 2.0 && trial_.state[f * n + i] == SampleState::kMeasured &&
+      if (p.ratio.count() >= 2.0 && trial_.state[f * n + i] == SampleState::kMeasured &&
           trial_.state[prev * n + i] == SampleState::kMeasured)
-        p.miss2.Add((step_i - p.ratio.mean * step_j).squaredNorm());  // m_i(f) − pp_i(f), Eq. 7
+        p.miss2.Add((step_i - p.ratio.mean() * step_j).squaredNorm());  // m_i(f) − pp_i(f), Eq. 7
       if (step_j.norm() < eps_) continue;  // ‖v_j‖ ≈ 0: the ratio is noise, not information
       p.ratio.Add(step_i.norm() / step_j.norm());
     }
