@@ -382,10 +382,16 @@ TEST(SplitFill, RefusesPartsMissingOrGivenTwice) {
   ASSERT_LT(extra, all.samples.size());
   stray.samples.push_back(all.samples[extra]);
   stray.xyz.insert(stray.xyz.end(), &all.xyz[3 * extra], &all.xyz[3 * extra] + 3);
+  stray.variance.push_back(all.variance[extra]);
   const std::uint32_t s = all.samples[extra];
   EXPECT_EQ(FuseListError(t, {&stray, &b}), "forward pass: entry " + std::to_string(f0.samples.size()) +
                                                 " (sample " + std::to_string(s) + ") is of marker " +
                                                 t.labels[s % t.markers()] + ", which it does not cover");
+  PassEstimates short_variances = f0;  // variances are one per sample, or none at all
+  short_variances.variance.pop_back();
+  EXPECT_EQ(FuseListError(t, {&short_variances, &b}),
+            "forward pass: " + std::to_string(f0.samples.size()) + " samples but " +
+                std::to_string(f0.samples.size() - 1) + " variances (1 per sample, or none)");
   EXPECT_EQ(InvalidOptionsMessage([&] { split.Run(PassDirection::kForward, {0, 0}); }), "parts: part 0 is listed twice");
   const std::string count = std::to_string(split.parts().size());
   EXPECT_EQ(InvalidOptionsMessage([&] { split.Run(PassDirection::kForward, {split.parts().size()}); }),

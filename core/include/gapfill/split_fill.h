@@ -42,6 +42,9 @@ struct PassEstimates {
   std::vector<std::uint32_t> covers;     // the markers whose estimates these are (the parts run), ascending
   std::vector<std::uint32_t> samples;    // sample indices f · markers + m, ascending
   std::vector<double> xyz;               // 3 per sample, in the trial's units (the pass's own estimate, unfused)
+  // 1 per sample: the solver's variance of the estimate (trial's units², NaN where the filter's prediction stood),
+  // from which the fusion gives GapReport::sigma_mm; may be empty (then the fill reports no σ for these samples).
+  std::vector<double> variance;
   bool cancelled = false;                // the progress callback asked to stop; samples and xyz are empty
   double seconds = 0.0;
   std::size_t problems = 0, iterations = 0;  // frame problems the pass solved and their solver iterations (§3.2)

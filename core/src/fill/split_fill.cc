@@ -111,6 +111,10 @@ void CheckPass(const PassEstimates& pass, const std::string& name, const Trial& 
   if (pass.xyz.size() != 3 * pass.samples.size())
     throw Error(ErrorKind::kInvalidOptions, name + ": " + std::to_string(pass.samples.size()) + " samples but " +
                                                 std::to_string(pass.xyz.size()) + " coordinates (3 per sample)");
+  if (!pass.variance.empty() && pass.variance.size() != pass.samples.size())
+    throw Error(ErrorKind::kInvalidOptions, name + ": " + std::to_string(pass.samples.size()) + " samples but " +
+                                                std::to_string(pass.variance.size()) +
+                                                " variances (1 per sample, or none)");
   const std::size_t n = trial.markers();
   for (std::size_t k = 0; k < pass.covers.size(); ++k)
     if (pass.covers[k] >= n || (k > 0 && pass.covers[k] <= pass.covers[k - 1]))
@@ -136,20 +140,30 @@ void CheckPass(const PassEstimates& pass, const std::string& name, const Trial& 
 struct Gathered {
   std::vector<std::uint32_t> samples;
   std::vector<double> xyz;
+  std::vector<double> variance;  // NaN for a pass that came without variances
 };
 
 Gathered Gather(const std::vector<const PassEstimates*>& passes) {
-  std::vector<std::pair<std::uint32_t, const double*>> all;
+  struct Entry {
+    std::uint32_t sample;
+    const double* xyz;
+    double variance;
+  };
+  std::vector<Entry> all;
   for (const PassEstimates* p : passes)
-    for (std::size_t i = 0; i < p->samples.size(); ++i) all.emplace_back(p->samples[i], &p->xyz[3 * i]);
+    for (std::size_t i = 0; i < p->samples.size(); ++i)
+      all.push_back({p->samples[i], &p->xyz[3 * i],
+                     p->variance.empty() ? std::numeric_limits<double>::quiet_NaN() : p->variance[i]});
   std::sort(all.begin(), all.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });  // unique: the covers are disjoint
+            [](const Entry& a, const Entry& b) { return a.sample < b.sample; });  // unique: the covers are disjoint
   Gathered g;
   g.samples.reserve(all.size());
   g.xyz.reserve(3 * all.size());
-  for (const auto& [s, xyz] : all) {
-    g.samples.push_back(s);
-    g.xyz.insert(g.xyz.end(), xyz, xyz + 3);
+  g.variance.reserve(all.size());
+  for (const Entry& e : all) {
+    g.samples.push_back(e.sample);
+    g.xyz.insert(g.xyz.end(), e.xyz, e.xyz + 3);
+    g.variance.push_back(e.variance);
   }
   return g;
 }
@@ -231,7 +245,7 @@ PassEstimates SplitFill::Run(PassDirection direction, const std::vector<std::siz
   Progress progress(progress_fn);
   auto finish = [&](bool cancelled) {
     out.cancelled = cancelled;
-    if (cancelled) out.samples.clear(), out.xyz.clear();
+    if (cancelled) out.samples.clear(), out.xyz.clear(), out.variance.clear();
     out.seconds = NowSeconds() - start;
     return out;
   };
@@ -258,7 +272,7 @@ PassEstimates SplitFill::Run(PassDirection direction, const std::vector<std::siz
   out.problems = result.counters.problems;
   out.iterations = result.counters.iterations;
   // Only the samples Fuse will take from this pass: those it estimated inside the gaps it serves, ascending.
-  gomes::CompactPass(result, im.gaps, n, serves, out.samples, out.xyz);
+  gomes::CompactPass(result, im.gaps, n, serves, out.samples, out.xyz, out.variance);
   progress.Update(1.0, "done");
   return finish(false);
 }
@@ -322,10 +336,12 @@ FillResult FuseFillPasses(const Trial& trial, const FillOptions& options,
                                                     " (a gap has a valid sample " + why + " it) but no pass covers it");
   }
   const Gathered f = Gather(by_direction[0]), b = Gather(by_direction[1]);
-  const gomes::PassLookup fl = gomes::LookupOf(f.samples, f.xyz), bl = gomes::LookupOf(b.samples, b.xyz);
+  const gomes::PassLookup fl = gomes::LookupOf(f.samples, f.xyz, f.variance),
+                          bl = gomes::LookupOf(b.samples, b.xyz, b.variance);
   return GuardedFill(trial, options, progress, calibration, [&](Trial& out, MethodContext& context) {
     if (gomes::FuseLookups(out, plan, context.gaps, plan.need_forward ? &fl : nullptr,
-                           plan.need_backward ? &bl : nullptr, options.fusion_steepness, context.progress))
+                           plan.need_backward ? &bl : nullptr, options.fusion_steepness, context.progress,
+                           &context.sigma_mm))
       gomes::SayWhyLeft(out, context);
   });
 }

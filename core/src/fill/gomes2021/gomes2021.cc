@@ -51,18 +51,29 @@ Plan PlanPasses(const Trial& trial, const FillOptions& o, const std::vector<Gap>
 }
 
 bool Fuse(Trial& trial, const Plan& plan, const std::vector<Gap>& gaps, const PassResult* fwd,
-          const PassResult* bwd, double fusion_steepness, Progress& progress) {
+          const PassResult* bwd, double fusion_steepness, Progress& progress,
+          std::vector<std::vector<double>>* sigma_mm) {
   auto lookup = [](const PassResult& r) -> PassLookup {
-    return [&r](std::size_t s) { return r.estimated[s] ? &r.xyz[3 * s] : nullptr; };
+    return [&r](std::size_t s) {
+      return r.estimated[s] ? PassSample{&r.xyz[3 * s], r.variance[s]} : PassSample{};
+    };
   };
   const PassLookup f = fwd ? lookup(*fwd) : PassLookup(), b = bwd ? lookup(*bwd) : PassLookup();
-  return FuseLookups(trial, plan, gaps, fwd ? &f : nullptr, bwd ? &b : nullptr, fusion_steepness, progress);
+  return FuseLookups(trial, plan, gaps, fwd ? &f : nullptr, bwd ? &b : nullptr, fusion_steepness, progress,
+                     sigma_mm);
 }
 
 bool FuseLookups(Trial& trial, const Plan& plan, const std::vector<Gap>& gaps, const PassLookup* fwd,
-                 const PassLookup* bwd, double fusion_steepness, Progress& progress) {
+                 const PassLookup* bwd, double fusion_steepness, Progress& progress,
+                 std::vector<std::vector<double>>* sigma_mm) {
   // Fusion (§4.3): more weight to the forward estimate at a gap's start, to the backward one at its end.
   const std::size_t n = trial.markers();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double sigma_per_sd = kSigmaPerSolverSd * MillimetresPerUnit(trial.units);
+  if (sigma_mm) {
+    sigma_mm->resize(gaps.size());
+    for (std::size_t gi = 0; gi < gaps.size(); ++gi) (*sigma_mm)[gi].assign(gaps[gi].length(), nan);
+  }
   for (std::size_t gi = 0; gi < gaps.size(); ++gi) {
     const Gap& g = gaps[gi];
     if (!progress.Update(0.95 + 0.05 * static_cast<double>(gi) / static_cast<double>(gaps.size()), "fusion"))
@@ -71,8 +82,8 @@ bool FuseLookups(Trial& trial, const Plan& plan, const std::vector<Gap>& gaps, c
     if (!use_f && !use_b) continue;  // no valid sample at all: Fill() reports it
     for (std::size_t f = g.first; f <= g.last; ++f) {
       const std::size_t s = f * n + g.marker;
-      const double* ef = use_f ? (*fwd)(s) : nullptr;
-      const double* eb = use_b ? (*bwd)(s) : nullptr;
+      const PassSample sf = use_f ? (*fwd)(s) : PassSample{}, sb = use_b ? (*bwd)(s) : PassSample{};
+      const double *ef = sf.xyz, *eb = sb.xyz;
       const bool has_f = ef != nullptr, has_b = eb != nullptr;
       if (!has_f && !has_b) continue;
       const double w = has_f && has_b ? BackwardWeight(f, g, fusion_steepness) : has_b ? 1.0 : 0.0;
@@ -82,6 +93,12 @@ bool FuseLookups(Trial& trial, const Plan& plan, const std::vector<Gap>& gaps, c
         out[k] = w == 0.0 ? a : w == 1.0 ? b : (1.0 - w) * a + w * b;
       }
       trial.state[s] = SampleState::kFilled;
+      // The fused error is (1 − w)·e_f + w·e_b, whose norm is at most (1 − w)‖e_f‖ + w‖e_b‖ however the two
+      // passes' errors are correlated (they read the same samples): so the σs are blended linearly too.
+      if (sigma_mm) {
+        const double s_f = sigma_per_sd * std::sqrt(sf.variance), s_b = sigma_per_sd * std::sqrt(sb.variance);
+        (*sigma_mm)[gi][f - g.first] = w == 0.0 ? s_f : w == 1.0 ? s_b : (1.0 - w) * s_f + w * s_b;
+      }
     }
   }
   return true;
@@ -97,24 +114,26 @@ void FillByPasses(Trial& trial, MethodContext& ctx) {
   const std::size_t n = trial.markers();
   PassResult pass;  // one at a time: each is reduced to its gap samples as soon as it ends
   std::vector<std::size_t> fwd_samples, bwd_samples;
-  std::vector<double> fwd_xyz, bwd_xyz;
+  std::vector<double> fwd_xyz, bwd_xyz, fwd_variance, bwd_variance;
   if (plan.need_forward) {
     if (!RunPass(trial, plan.aux, Direction::kForward, plan.forward_stop, plan.pass, gain, ctx.progress,
                  "forward pass", 0.05, split, pass))
       return;
-    CompactPass(pass, ctx.gaps, n, [&](const Gap& g) { return plan.ForwardReaches(g); }, fwd_samples, fwd_xyz);
+    CompactPass(pass, ctx.gaps, n, [&](const Gap& g) { return plan.ForwardReaches(g); }, fwd_samples, fwd_xyz,
+                fwd_variance);
     pass = PassResult{};
   }
   if (plan.need_backward) {
     if (!RunPass(trial, plan.aux, Direction::kBackward, plan.backward_stop, plan.pass, gain, ctx.progress,
                  "backward pass", split, 0.95, pass))
       return;
-    CompactPass(pass, ctx.gaps, n, [&](const Gap& g) { return plan.BackwardServes(g); }, bwd_samples, bwd_xyz);
+    CompactPass(pass, ctx.gaps, n, [&](const Gap& g) { return plan.BackwardServes(g); }, bwd_samples, bwd_xyz,
+                bwd_variance);
     pass = PassResult{};
   }
-  const PassLookup f = LookupOf(fwd_samples, fwd_xyz), b = LookupOf(bwd_samples, bwd_xyz);
+  const PassLookup f = LookupOf(fwd_samples, fwd_xyz, fwd_variance), b = LookupOf(bwd_samples, bwd_xyz, bwd_variance);
   if (FuseLookups(trial, plan, ctx.gaps, plan.need_forward ? &f : nullptr, plan.need_backward ? &b : nullptr,
-                  ctx.options.fusion_steepness, ctx.progress))
+                  ctx.options.fusion_steepness, ctx.progress, &ctx.sigma_mm))
     SayWhyLeft(trial, ctx);
 }
 

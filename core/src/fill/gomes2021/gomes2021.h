@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "gapfill/fill.h"
@@ -40,27 +41,42 @@ Plan MakePlan(const Trial& trial, const FillOptions& options, const Trial* calib
 // split fills need to decide the passes and to fuse them, without the cost of §3.1.1.
 Plan PlanPasses(const Trial& trial, const FillOptions& options, const std::vector<Gap>& gaps);
 
+// The calibration of a pass's solver variance into a 1-σ distance error: σ = kSigmaPerSolverSd · √variance
+// (docs/algorithm.md, "Uncertainty", says what it was fitted on and how it was checked).
+constexpr double kSigmaPerSolverSd = 2.8;
+
 // Writes the fused estimate of every gap sample that a pass estimated into `trial` (state kFilled): the forward
 // estimate alone, the backward alone, or, where both exist, (1 − w)·forward + w·backward with w = BackwardWeight.
 // A pass that did not run is null. Calls progress.Update over [0.95, 1] and returns false when that asks to stop.
+// `sigma_mm` (may be null) receives, per gap, one value per frame: the fused estimate's 1-σ distance error in mm,
+// (1 − w)·σ_forward + w·σ_backward with each σ from its pass's variance (kSigmaPerSolverSd); NaN where the frame
+// was not filled or a pass that weighs in has no variance there.
 bool Fuse(Trial& trial, const Plan& plan, const std::vector<Gap>& gaps, const PassResult* forward,
-          const PassResult* backward, double fusion_steepness, Progress& progress);
+          const PassResult* backward, double fusion_steepness, Progress& progress,
+          std::vector<std::vector<double>>* sigma_mm = nullptr);
 
-// What Fuse reads of one pass: the 3 coordinates it estimated for sample s (f · markers + m), or null where it
-// estimated none. Fuse with PassResults reads them through this; split fills read compact estimates.
-using PassLookup = std::function<const double*(std::size_t sample)>;
+// What Fuse reads of one pass at sample s (f · markers + m): the 3 coordinates it estimated (null where it
+// estimated none) and their solver variance (PassResult::variance). Fuse with PassResults reads them through this;
+// split fills read compact estimates.
+struct PassSample {
+  const double* xyz = nullptr;
+  double variance = std::numeric_limits<double>::quiet_NaN();
+};
+using PassLookup = std::function<PassSample(std::size_t sample)>;
 bool FuseLookups(Trial& trial, const Plan& plan, const std::vector<Gap>& gaps, const PassLookup* forward,
-                 const PassLookup* backward, double fusion_steepness, Progress& progress);
+                 const PassLookup* backward, double fusion_steepness, Progress& progress,
+                 std::vector<std::vector<double>>* sigma_mm = nullptr);
 
 // A finished pass reduced to what the fusion reads: its estimates inside the gaps `serves` accepts, by ascending
-// sample index f · markers + m, 3 coordinates each. A whole pass holds frames × markers × 3 doubles; this holds the
+// sample index f · markers + m, 3 coordinates and one variance each. A whole pass holds frames × markers × 3 doubles; this holds the
 // gap samples only (FillByPasses keeps one pass whole at a time; split fills send this to the other worker).
 // Index: std::size_t in core, std::uint32_t where the pass crosses to JavaScript.
 template <typename Index, typename Serves>
 void CompactPass(const PassResult& pass, const std::vector<Gap>& gaps, std::size_t markers, Serves serves,
-                 std::vector<Index>& samples, std::vector<double>& xyz) {
+                 std::vector<Index>& samples, std::vector<double>& xyz, std::vector<double>& variance) {
   samples.clear();
   xyz.clear();
+  variance.clear();
   for (const Gap& g : gaps) {
     if (!serves(g)) continue;
     for (std::size_t f = g.first; f <= g.last; ++f)
@@ -68,16 +84,26 @@ void CompactPass(const PassResult& pass, const std::vector<Gap>& gaps, std::size
   }
   std::sort(samples.begin(), samples.end());
   xyz.reserve(3 * samples.size());
-  for (Index s : samples) xyz.insert(xyz.end(), &pass.xyz[3 * s], &pass.xyz[3 * s] + 3);
+  variance.reserve(samples.size());
+  for (Index s : samples) {
+    xyz.insert(xyz.end(), &pass.xyz[3 * s], &pass.xyz[3 * s] + 3);
+    variance.push_back(pass.variance[s]);
+  }
 }
 
-// The lookup of a compacted pass for FuseLookups (the vectors must outlive it).
+// The lookup of a compacted pass for FuseLookups (the vectors must outlive it). `variance` is one per sample, or
+// empty when the pass came without variances (then every variance reads NaN).
 template <typename Index>
-PassLookup LookupOf(const std::vector<Index>& samples, const std::vector<double>& xyz) {
-  return [&samples, &xyz](std::size_t s) -> const double* {
+PassLookup LookupOf(const std::vector<Index>& samples, const std::vector<double>& xyz,
+                    const std::vector<double>& variance) {
+  return [&samples, &xyz, &variance](std::size_t s) -> PassSample {
     const auto it = std::lower_bound(samples.begin(), samples.end(), s);
-    if (it == samples.end() || static_cast<std::size_t>(*it) != s) return nullptr;
-    return &xyz[3 * static_cast<std::size_t>(it - samples.begin())];
+    if (it == samples.end() || static_cast<std::size_t>(*it) != s) return {};
+    const std::size_t k = static_cast<std::size_t>(it - samples.begin());
+    PassSample out;
+    out.xyz = &xyz[3 * k];
+    if (k < variance.size()) out.variance = variance[k];
+    return out;
   };
 }
 

@@ -246,6 +246,7 @@ Pass::Pass(const Trial& trial, const std::vector<std::vector<std::size_t>>& aux,
   const std::size_t frames = frames_, n = n_;
   result_.xyz = trial.xyz;
   result_.estimated.assign(frames * n, 0);
+  result_.variance.assign(frames * n, std::numeric_limits<double>::quiet_NaN());
   result_.counters = {};
   present_.resize(frames * n);
   for (std::size_t s = 0; s < frames * n; ++s) present_[s] = trial.state[s] != SampleState::kMissing;
@@ -452,6 +453,7 @@ void Pass::Solve(std::size_t f, const std::vector<std::size_t>& group) {
     for (int k = 0; k < 3; ++k) result_.xyz[3 * s + k] = p[k];
     present_[s] = 1;
     result_.estimated[s] = 1;
+    if (solved) result_.variance[s] = variance_now_[i];
     solved_[i] = 1;
   }
 }

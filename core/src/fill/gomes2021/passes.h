@@ -59,6 +59,11 @@ struct PassCounters {
 struct PassResult {
   std::vector<double> xyz;             // frames × markers × 3, as Trial::xyz: measured, else estimated, else 0
   std::vector<std::uint8_t> estimated; // frames × markers: 1 where this pass estimated a missing sample
+  // frames × markers: where this pass estimated a sample by a solve, the solve's variance of it along its least
+  // constrained direction (SolveSummary::variance, the trial's units², +inf where a direction was left free); NaN
+  // elsewhere, also where no residual existed and the filter's prediction stood (§6.3). Uncalibrated: Fuse makes
+  // it a per-sample σ (docs/algorithm.md, "Uncertainty").
+  std::vector<double> variance;
   PassCounters counters;
 };
 
