@@ -38,7 +38,7 @@
 #include <vector>
 
 #include "gapfill/knockout.h"
-#include "comparator_util.h"
+#include "fill/comparators/comparator_util.h"
 #include "methods.h"
 #include "plausibility.h"
 
