@@ -7,6 +7,8 @@
 
 #include <Eigen/Dense>
 
+#include "running_stats.h"
+
 namespace gapfill {
 namespace {
 
@@ -40,7 +42,8 @@ struct Partner {
 // whose distance to it varies least.
 std::vector<Partner> SteadiestPartners(const Trial& t, std::size_t i, const std::vector<std::size_t>& frames) {
   struct Stats {
-    double n = 0, mean = 0, m2 = 0, lo = std::numeric_limits<double>::infinity(), hi = 0;
+    RunningStats d;
+    double lo = std::numeric_limits<double>::infinity(), hi = 0;
   };
   const std::size_t n = t.markers();
   std::vector<Stats> s(n);
@@ -51,10 +54,7 @@ std::vector<Partner> SteadiestPartners(const Trial& t, std::size_t i, const std:
       if (j == i || !t.present(f, j)) continue;
       const double d = (pi - At(t, f, j)).norm();
       Stats& x = s[j];
-      x.n += 1;
-      const double delta = d - x.mean;
-      x.mean += delta / x.n;
-      x.m2 += delta * (d - x.mean);
+      x.d.Add(d);
       x.lo = std::min(x.lo, d);
       x.hi = std::max(x.hi, d);
     }
@@ -62,12 +62,12 @@ std::vector<Partner> SteadiestPartners(const Trial& t, std::size_t i, const std:
   const double enough = std::max(10.0, 0.02 * static_cast<double>(frames.size()));
   std::vector<std::pair<double, std::size_t>> order;  // (σ, j)
   for (std::size_t j = 0; j < n; ++j)
-    if (j != i && s[j].n >= enough) order.emplace_back(std::sqrt(s[j].m2 / s[j].n), j);
+    if (j != i && s[j].d.count() >= enough) order.emplace_back(s[j].d.sd(), j);
   std::sort(order.begin(), order.end());
   std::vector<Partner> out;
   for (std::size_t k = 0; k < order.size() && k < kPartners; ++k) {
     const Stats& x = s[order[k].second];
-    const double tol = std::max(kSpreadTolerance * order[k].first, kRelativeTolerance * x.mean);
+    const double tol = std::max(kSpreadTolerance * order[k].first, kRelativeTolerance * x.d.mean());
     out.push_back({order[k].second, std::max(0.0, x.lo - tol), x.hi + tol, tol});
   }
   return out;
