@@ -537,6 +537,7 @@ val PassValue(const gapfill::PassEstimates& p) {
   r.set("covers", CopyToJs("Uint32Array", p.covers.data(), p.covers.size()));
   r.set("samples", CopyToJs("Uint32Array", p.samples.data(), p.samples.size()));
   r.set("xyz", CopyToJs("Float64Array", p.xyz.data(), p.xyz.size()));
+  r.set("variance", CopyToJs("Float64Array", p.variance.data(), p.variance.size()));
   r.set("cancelled", p.cancelled);
   r.set("seconds", p.seconds);
   r.set("problems", p.problems);
@@ -566,6 +567,12 @@ gapfill::PassEstimates PassFrom(const val& js, const std::string& which) {
   p.covers = emscripten::convertJSArrayToNumberVector<std::uint32_t>(js["covers"]);
   p.samples = emscripten::convertJSArrayToNumberVector<std::uint32_t>(js["samples"]);
   p.xyz = emscripten::convertJSArrayToNumberVector<double>(js["xyz"]);
+  // The solver's variance per sample (fill.h: each fill's uncertainty); a pass without it fuses without σ.
+  const val variance = js["variance"];
+  if (!variance.isUndefined() && !variance.isNull()) {
+    if (!variance.instanceof(val::global("Float64Array"))) fail("variance must be a Float64Array");
+    p.variance = emscripten::convertJSArrayToNumberVector<double>(variance);
+  }
   p.cancelled = js["cancelled"].isTrue();
   return p;
 }

@@ -133,7 +133,7 @@ export const Reply = Object.freeze({
   PASS_PLAN: 'passPlan',
   /**
    * {type:'passed', id, direction, frames, markers, fingerprint (16 hex digits, of the trial and options),
-   *  covers: Uint32Array (the markers whose estimates these are: the parts run), samples: Uint32Array (sample indices f * markers + m, ascending: only samples inside gaps), xyz: Float64Array
+   *  covers: Uint32Array (the markers whose estimates these are: the parts run), samples: Uint32Array (sample indices f * markers + m, ascending: only samples inside gaps), xyz: Float64Array, variance: Float64Array (the solver's variance per sample, NaN where the filter's prediction stood; fused into each gap's sigmaMm)
    *  (3 per sample, the pass's own estimate in the trial's units), cancelled, seconds, problems, iterations (frame
    *  problems solved, solver iterations)}. Send it as it is to `fuse`.
    */

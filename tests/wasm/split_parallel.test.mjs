@@ -66,8 +66,11 @@ test('two module instances, one pass each, fused: the same bits as one fill (gen
     assert.ok(forward.samples instanceof Uint32Array && forward.xyz instanceof Float64Array);
     assert.equal(forward.xyz.length, 3 * forward.samples.length);
     assert.ok(forward.problems > 0 && Number.isInteger(forward.iterations), 'the pass says how much it solved');
-    assert.deepEqual(transferablesOf(forward).length, 3);  // covers, samples, xyz
-    assertSameFill(filled, run(coreC, { type: Request.FILL, options, float64: true }));
+    assert.equal(forward.variance.length, forward.samples.length, 'the solver variance of each sample crosses too');
+    assert.deepEqual(transferablesOf(forward).length, 4);  // covers, samples, xyz, variance
+    const whole = run(coreC, { type: Request.FILL, options, float64: true });
+    assert.ok(whole.report.gaps.some((g) => g.sigmaMm && g.sigmaMm.some(Number.isFinite)), 'gomes2021 reports σ');
+    assertSameFill(filled, whole);  // σ included: the split fill reports the σ of the whole one
   }
 });
 
