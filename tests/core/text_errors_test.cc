@@ -217,6 +217,14 @@ TEST(TextErrors, LabelsThatAreNotUtf8AreShownAsLatin1AndControlCharactersRefused
                 "line 3, column 2: the label 'A\\x1B[2J' holds the control character 0x1B");
 }
 
+TEST(TextErrors, MessagesQuotingLabelsThatAreNotUtf8AreValidUtf8) {
+  // A Latin-1 label is quoted as the characters it stands for, as the page and the CLI show it.
+  ExpectInvalid(Bytes("Frame,Time,\xe9t\xe9\x01_X,\xe9t\xe9\x01_Y,\xe9t\xe9\x01_Z\n1,0,1,2,3\n"),
+                "line 1, column 3: the label '\xc3\xa9t\xc3\xa9\\x01_X' holds the control character 0x01");
+  ExpectInvalid(Tsv("NO_OF_FRAMES~1\nFREQUENCY~100\nMARKER_NAMES~T\xeate\x7f\n1~2~3\n"),
+                "line 3, column 2: the label 'T\xc3\xaate\\x7F' holds the control character 0x7F");
+}
+
 TEST(TextErrors, UnknownContentIsNamedAsSuch) {
   ExpectInvalid(Bytes("hello world\n"),
                 "not a C3D, Vicon Nexus CSV, Qualisys TSV, TRC or plain CSV file (judged from its first bytes)");

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "c3d_builder.h"
 #include "gapfill/error.h"
 #include "gapfill/formats.h"
 #include "gapfill/text_formats.h"
@@ -112,6 +113,24 @@ TEST(TextRoundTrip, TabSeparatedFormatsRefuseLabelsWithTabsNamingThem) {
                        "the label 'a\\x09b' cannot be written in TRC (it holds a line break or separator)");
   testing::ExpectError([&] { WriteQualisysTsv(t); }, ErrorKind::kUnsupported,
                        "the label 'a\\x09b' cannot be written in Qualisys TSV (it holds a line break or separator)");
+}
+
+TEST(TextRoundTrip, TrcNamesPointsWithoutALabelAsTheC3dReaderShowsThem) {
+  testing::C3dSpec spec;
+  spec.labels = {"A", "", "Point 3", ""};  // the fourth would be "Point 4"; the second is the C3D reader's "Point 2"
+  const Trial c3d = ReadTrial(testing::BuildC3d(spec));
+  ASSERT_EQ(c3d.file_labels, (std::vector<std::string>{"A", "", "Point 3", ""}));
+  const Trial trc = RoundTrip(c3d, FileFormat::kTrc);
+  EXPECT_EQ(trc.labels, c3d.labels);
+  EXPECT_EQ(trc.labels, (std::vector<std::string>{"A", "Point 2", "Point 3", "Point 4"}));
+  EXPECT_EQ(trc.xyz, c3d.xyz);
+  EXPECT_EQ(trc.state, c3d.state);
+
+  // A trial from elsewhere whose only name for a marker is empty: "Point N", made unique against the others.
+  Trial t = testing::RigidClusterTrial(5, 2);
+  t.file_labels = {"Point 2", ""};
+  t.labels = {"Point 2", ""};
+  EXPECT_EQ(RoundTrip(t, FileFormat::kTrc).labels, (std::vector<std::string>{"Point 2", "Point 2 (2)"}));
 }
 
 TEST(TextRoundTrip, WritersRefuseAnInvalidTrial) {

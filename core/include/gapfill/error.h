@@ -15,12 +15,18 @@ enum class ErrorKind {
 
 std::string_view ErrorKindName(ErrorKind kind);  // "invalid input", "invalid options", "unsupported"
 
+// `bytes` as valid UTF-8: well-formed UTF-8 sequences are kept and every other byte becomes the Latin-1 character
+// it stands for (the encoding of older Windows exports), so text copied from any file (labels, parameter names,
+// descriptions, file names) can be shown, printed or put in JSON. Valid UTF-8 comes back unchanged.
+std::string ValidUtf8(std::string_view bytes);
+
 // The message says what went wrong and where, in words a user understands, e.g.
 // "parameter section: group 3 parameter POINT:LABELS claims 200 bytes but only 12 remain (at byte 4610)".
-// The CLI prefixes it with "gapfill: FILE: "; the page shows it as it is.
+// The CLI prefixes it with "gapfill: FILE: "; the page shows it as it is. what() is always valid UTF-8
+// (ValidUtf8), whatever bytes of a corrupt file the message quotes.
 class Error : public std::runtime_error {
  public:
-  Error(ErrorKind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
+  Error(ErrorKind kind, const std::string& message) : std::runtime_error(ValidUtf8(message)), kind_(kind) {}
   ErrorKind kind() const { return kind_; }
 
  private:

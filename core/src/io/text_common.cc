@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <set>
 
 namespace gapfill::text {
 
@@ -236,31 +237,6 @@ std::string FormatNumber(double value) {
   return std::strlen(fixed) <= std::strlen(sci) ? fixed : sci;
 }
 
-namespace {
-
-// Length of the valid UTF-8 sequence at s[i], or 0.
-std::size_t Utf8Sequence(std::string_view s, std::size_t i) {
-  const auto b = static_cast<unsigned char>(s[i]);
-  std::size_t len = 0;
-  std::uint32_t cp = 0;
-  if (b < 0x80) return 1;
-  if ((b & 0xE0) == 0xC0) len = 2, cp = b & 0x1F;
-  else if ((b & 0xF0) == 0xE0) len = 3, cp = b & 0x0F;
-  else if ((b & 0xF8) == 0xF0) len = 4, cp = b & 0x07;
-  else return 0;
-  if (i + len > s.size()) return 0;
-  for (std::size_t k = 1; k < len; ++k) {
-    const auto c = static_cast<unsigned char>(s[i + k]);
-    if ((c & 0xC0) != 0x80) return 0;
-    cp = (cp << 6) | (c & 0x3F);
-  }
-  static constexpr std::uint32_t kMin[] = {0, 0, 0x80, 0x800, 0x10000};
-  if (cp < kMin[len] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return 0;
-  return len;
-}
-
-}  // namespace
-
 std::string CheckLabel(const Line& line, std::size_t column, std::string_view cell) {
   const std::string_view t = Trim(cell);
   for (char c : t) {
@@ -275,18 +251,9 @@ std::string CheckLabel(const Line& line, std::size_t column, std::string_view ce
 }
 
 std::string DisplayLabel(const std::string& file_label, bool& changed) {
-  bool valid = true;
-  for (std::size_t i = 0; i < file_label.size();) {
-    const std::size_t len = Utf8Sequence(file_label, i);
-    if (!len) {
-      valid = false;
-      break;
-    }
-    i += len;
-  }
-  changed = !valid;
-  if (valid) return file_label;
-  std::string out;
+  changed = ValidUtf8(file_label) != file_label;
+  if (!changed) return file_label;
+  std::string out;  // the whole label as Latin-1: one stray byte means the file is not UTF-8
   for (char c : file_label) {
     const auto u = static_cast<unsigned char>(c);
     if (u < 0x80) {
@@ -407,11 +374,12 @@ Trial TrialBuilder::Finish(ByteSpan bytes, double rate, Units units, std::uint64
   return t;
 }
 
-void CheckWritable(const Trial& trial, char separator, bool quote_ok, std::string_view format_name) {
+void CheckWritable(const Trial& trial, const std::vector<std::string>& labels, char separator, bool quote_ok,
+                   std::string_view format_name) {
   CheckTrial(trial);
   if (trial.markers() == 0)
     throw Error(ErrorKind::kUnsupported, "the trial has no markers to write as " + std::string(format_name));
-  for (const auto& l : trial.file_labels) {
+  for (const auto& l : labels) {
     const bool breaks = l.find('\n') != std::string::npos || l.find('\r') != std::string::npos;
     const bool sep = l.find(separator) != std::string::npos;
     if (breaks || (sep && !quote_ok) || l.empty())
@@ -431,6 +399,20 @@ void CheckWritable(const Trial& trial, char separator, bool quote_ok, std::strin
       }
     }
   }
+}
+
+std::vector<std::string> LabelsNamingUnlabelled(const Trial& trial) {
+  std::vector<std::string> labels = trial.file_labels;
+  std::set<std::string> taken(labels.begin(), labels.end());
+  for (std::size_t m = 0; m < labels.size(); ++m) {
+    if (!labels[m].empty()) continue;
+    const std::string base = trial.labels[m].empty() ? "Point " + std::to_string(m + 1) : trial.labels[m];
+    std::string name = base;
+    for (int k = 2; taken.count(name); ++k) name = base + " (" + std::to_string(k) + ")";
+    taken.insert(name);
+    labels[m] = name;
+  }
+  return labels;
 }
 
 void AppendCsvCell(std::string& out, std::string_view cell) {

@@ -143,9 +143,16 @@ std::size_t ForEachDataRow(const Lines& lines, std::size_t begin, char separator
   return i;
 }
 
-// Checks the trial before writing text: CheckTrial(), labels free of line breaks and of `separator`
-// (Error(kUnsupported) naming the label otherwise, unless `quote_ok`).
-void CheckWritable(const Trial& trial, char separator, bool quote_ok, std::string_view format_name);
+// Checks the trial before writing text: CheckTrial(), and `labels` (the names the writer will write, one per
+// marker) free of line breaks, control characters and of `separator` (unless `quote_ok`), and not empty;
+// Error(kUnsupported) naming the label otherwise.
+void CheckWritable(const Trial& trial, const std::vector<std::string>& labels, char separator, bool quote_ok,
+                   std::string_view format_name);
+
+// The trial's file labels, each empty one replaced by the name the user sees for that marker (Trial::labels: the
+// C3D reader calls a point without a label "Point N"), or "Point N" (N the marker's 1-based index) when that is
+// empty too; " (2)", " (3)", ... are added when another marker already has the name.
+std::vector<std::string> LabelsNamingUnlabelled(const Trial& trial);
 
 // Appends `cell` to `out`, double-quoted when it holds the separator, a quote or leading/trailing blanks (CSV only).
 void AppendCsvCell(std::string& out, std::string_view cell);

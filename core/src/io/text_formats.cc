@@ -186,7 +186,7 @@ Trial ReadPlainCsv(ByteSpan bytes) {
 }
 
 std::vector<std::uint8_t> WritePlainCsv(const Trial& trial) {
-  text::CheckWritable(trial, ',', true, "CSV");
+  text::CheckWritable(trial, trial.file_labels, ',', true, "CSV");
   std::string out = "# rate=" + text::FormatNumber(trial.rate) + ", units=" + std::string(UnitsName(trial.units)) + "\n";
   out += "Frame,Time";
   static constexpr const char* kSuffix[] = {"_X", "_Y", "_Z"};

@@ -297,7 +297,7 @@ std::optional<std::string> RewriteSource(const Trial& t) {
 }  // namespace
 
 std::vector<std::uint8_t> WriteNexusCsv(const Trial& trial) {
-  text::CheckWritable(trial, ',', true, "Nexus CSV");
+  text::CheckWritable(trial, trial.file_labels, ',', true, "Nexus CSV");
   if (auto rewritten = RewriteSource(trial)) return text::ToBytes(*rewritten);
   // A new file: the Nexus 1 layout for a trial read from one (it has no units row, so in mm only), else Nexus 2.
   const bool nexus1 = trial.source.format == FileFormat::kNexusCsv && trial.source.variant == "Nexus 1.x" &&

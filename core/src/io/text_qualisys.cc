@@ -138,7 +138,7 @@ Trial ReadQualisysTsv(ByteSpan bytes) {
 }
 
 std::vector<std::uint8_t> WriteQualisysTsv(const Trial& input) {
-  text::CheckWritable(input, '\t', false, "Qualisys TSV");
+  text::CheckWritable(input, input.file_labels, '\t', false, "Qualisys TSV");
   // QTM's TSV is in mm: a trial in other units is scaled on a copy.
   Trial scaled;
   const Trial* t = &input;

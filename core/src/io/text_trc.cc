@@ -129,7 +129,10 @@ Trial ReadTrc(ByteSpan bytes) {
 }
 
 std::vector<std::uint8_t> WriteTrc(const Trial& trial) {
-  text::CheckWritable(trial, '\t', false, "TRC");
+  // A point without a label (C3D allows it) gets the name the C3D reader shows for it, so the file keeps every
+  // marker and reads back with the same names.
+  const std::vector<std::string> labels = text::LabelsNamingUnlabelled(trial);
+  text::CheckWritable(trial, labels, '\t', false, "TRC");
   const std::string rate = text::FormatNumber(trial.rate);
   const std::string frames = std::to_string(trial.frames);
   std::string out = "PathFileType\t4\t(X/Y/Z)\tgapfill.trc\n"
@@ -139,7 +142,7 @@ std::vector<std::uint8_t> WriteTrc(const Trial& trial) {
          std::string(UnitsName(trial.units)) + "\t" + rate + "\t" + std::to_string(trial.first_frame) + "\t" + frames +
          "\n";
   out += "Frame#\tTime";
-  for (const auto& l : trial.file_labels) out += "\t" + l + "\t\t";
+  for (const auto& l : labels) out += "\t" + l + "\t\t";
   out += "\n\t";
   for (std::size_t m = 1; m <= trial.markers(); ++m) {
     const std::string k = std::to_string(m);
