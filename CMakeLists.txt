@@ -19,6 +19,23 @@ option(GAPFILL_FUZZ "Build the libFuzzer targets only (clang; the fuzz preset)" 
 # Pinned to what Debian 12 ships: Eigen 3.4.0, Ceres 2.1.0 (the WASM build compiles the same Ceres source).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
+# nlohmann/json 3.11 (Debian's nlohmann-json3-dev, header-only), through its CMake package natively. Its package
+# points at /usr/include, which Emscripten must not search (glibc's headers would shadow its own libc), so the WASM
+# build sees only the nlohmann folder, through a link in the build tree.
+if(EMSCRIPTEN)
+  find_path(GAPFILL_NLOHMANN_JSON_INCLUDE nlohmann/json.hpp PATHS /usr/include NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH)
+  if(NOT GAPFILL_NLOHMANN_JSON_INCLUDE)
+    message(FATAL_ERROR "nlohmann/json.hpp not found: install Debian's nlohmann-json3-dev")
+  endif()
+  set(GAPFILL_JSON_ONLY ${CMAKE_BINARY_DIR}/nlohmann-json-include)
+  file(MAKE_DIRECTORY ${GAPFILL_JSON_ONLY})
+  file(CREATE_LINK ${GAPFILL_NLOHMANN_JSON_INCLUDE}/nlohmann ${GAPFILL_JSON_ONLY}/nlohmann SYMBOLIC)
+  add_library(gapfill_nlohmann_json INTERFACE)
+  target_include_directories(gapfill_nlohmann_json SYSTEM INTERFACE ${GAPFILL_JSON_ONLY})
+  add_library(nlohmann_json::nlohmann_json ALIAS gapfill_nlohmann_json)
+else()
+  find_package(nlohmann_json 3.11 REQUIRED)
+endif()
 
 # Where the shared recordings live; tests skip (and say so) when the folder is absent.
 set(GAPFILL_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of the shared test recordings")

@@ -6,5 +6,5 @@ file(GLOB GAPFILL_CORE_SOURCES CONFIGURE_DEPENDS
 add_library(gapfill_core STATIC ${GAPFILL_CORE_SOURCES})
 target_include_directories(gapfill_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(gapfill_core PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres)
+target_link_libraries(gapfill_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE Ceres::ceres)
 target_compile_options(gapfill_core PRIVATE -Wall -Wextra)

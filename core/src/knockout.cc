@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "gapfill/error.h"
+#include "gapfill/json.h"
 
 namespace gapfill {
 namespace {
@@ -171,272 +172,125 @@ void ApplyMask(Trial& trial, const KnockoutMask& mask) {
 
 namespace {
 
-std::string Quote(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += static_cast<char>(c);
-    } else if (c < 0x20) {
-      static const char* hex = "0123456789abcdef";
-      out += "\\u00";
-      out += hex[c >> 4];
-      out += hex[c & 15];
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out + "\"";
+constexpr int kMaxMaskDepth = 16;  // the mask nests three deep; deeper is not a mask
+
+// `where` names the value (removed[3], windows[0]), or is empty when `what` names it already.
+[[noreturn]] void Bad(const std::string& where, const std::string& what) {
+  throw Error(ErrorKind::kInvalidInput, "mask JSON: " + (where.empty() ? "" : where + ": ") + what);
 }
 
-// A parsed JSON value. Numbers keep their text so integers are checked exactly.
-struct Json {
-  enum class Type { kNull, kBool, kNumber, kString, kArray, kObject } type = Type::kNull;
-  bool boolean = false;
-  std::string text;  // number lexeme or string contents
-  std::vector<Json> items;
-  std::vector<std::pair<std::string, Json>> members;
-  std::size_t offset = 0;  // byte offset where the value starts, for messages
-};
-
-class JsonParser {
- public:
-  explicit JsonParser(const std::string& s) : s_(s) {}
-
-  Json ParseDocument() {
-    Json v = ParseValue(0);
-    SkipSpace();
-    if (pos_ != s_.size()) Fail("unexpected text after the JSON value");
-    return v;
-  }
-
- private:
-  [[noreturn]] void Fail(const std::string& what) const {
-    throw Error(ErrorKind::kInvalidInput, "mask JSON: " + what + " (at byte " + std::to_string(pos_) + ")");
-  }
-  void SkipSpace() {
-    while (pos_ < s_.size() && (s_[pos_] == ' ' || s_[pos_] == '\t' || s_[pos_] == '\n' || s_[pos_] == '\r')) ++pos_;
-  }
-  void Expect(char c) {
-    SkipSpace();
-    if (pos_ >= s_.size()) Fail(std::string("expected '") + c + "' but the text ends");
-    if (s_[pos_] != c) Fail(std::string("expected '") + c + "', found '" + s_[pos_] + "'");
-    ++pos_;
-  }
-  bool Literal(const char* word) {
-    const std::size_t n = std::char_traits<char>::length(word);
-    if (s_.compare(pos_, n, word) != 0) return false;
-    pos_ += n;
-    return true;
-  }
-
-  Json ParseValue(int depth) {
-    if (depth > 16) Fail("nested too deeply");
-    SkipSpace();
-    if (pos_ >= s_.size()) Fail("expected a value but the text ends");
-    Json v;
-    v.offset = pos_;
-    const char c = s_[pos_];
-    if (c == '{') {
-      v.type = Json::Type::kObject;
-      ++pos_;
-      SkipSpace();
-      if (pos_ < s_.size() && s_[pos_] == '}') { ++pos_; return v; }
-      for (;;) {
-        SkipSpace();
-        if (pos_ >= s_.size() || s_[pos_] != '"') Fail("expected a quoted member name");
-        std::string key = ParseString();
-        for (const auto& m : v.members)
-          if (m.first == key) Fail("member \"" + key + "\" appears twice");
-        Expect(':');
-        v.members.emplace_back(std::move(key), ParseValue(depth + 1));
-        SkipSpace();
-        if (pos_ < s_.size() && s_[pos_] == ',') { ++pos_; continue; }
-        Expect('}');
-        return v;
-      }
-    }
-    if (c == '[') {
-      v.type = Json::Type::kArray;
-      ++pos_;
-      SkipSpace();
-      if (pos_ < s_.size() && s_[pos_] == ']') { ++pos_; return v; }
-      for (;;) {
-        v.items.push_back(ParseValue(depth + 1));
-        SkipSpace();
-        if (pos_ < s_.size() && s_[pos_] == ',') { ++pos_; continue; }
-        Expect(']');
-        return v;
-      }
-    }
-    if (c == '"') {
-      v.type = Json::Type::kString;
-      v.text = ParseString();
-      return v;
-    }
-    if (Literal("true")) { v.type = Json::Type::kBool; v.boolean = true; return v; }
-    if (Literal("false")) { v.type = Json::Type::kBool; return v; }
-    if (Literal("null")) return v;
-    if (c == '-' || (c >= '0' && c <= '9')) {
-      v.type = Json::Type::kNumber;
-      const std::size_t start = pos_;
-      auto digits = [&] {
-        const std::size_t d = pos_;
-        while (pos_ < s_.size() && s_[pos_] >= '0' && s_[pos_] <= '9') ++pos_;
-        if (pos_ == d) Fail("malformed number");
-      };
-      if (s_[pos_] == '-') ++pos_;
-      digits();
-      if (pos_ < s_.size() && s_[pos_] == '.') { ++pos_; digits(); }
-      if (pos_ < s_.size() && (s_[pos_] == 'e' || s_[pos_] == 'E')) {
-        ++pos_;
-        if (pos_ < s_.size() && (s_[pos_] == '+' || s_[pos_] == '-')) ++pos_;
-        digits();
-      }
-      v.text = s_.substr(start, pos_ - start);
-      return v;
-    }
-    Fail(std::string("unexpected character '") + c + "'");
-  }
-
-  std::string ParseString() {
-    ++pos_;  // opening quote
-    std::string out;
-    for (;;) {
-      if (pos_ >= s_.size()) Fail("unterminated string");
-      const char c = s_[pos_++];
-      if (c == '"') return out;
-      if (static_cast<unsigned char>(c) < 0x20) Fail("control character in a string");
-      if (c != '\\') { out += c; continue; }
-      if (pos_ >= s_.size()) Fail("unterminated string");
-      const char e = s_[pos_++];
-      switch (e) {
-        case '"': out += '"'; break;
-        case '\\': out += '\\'; break;
-        case '/': out += '/'; break;
-        case 'b': out += '\b'; break;
-        case 'f': out += '\f'; break;
-        case 'n': out += '\n'; break;
-        case 'r': out += '\r'; break;
-        case 't': out += '\t'; break;
-        case 'u': {
-          if (pos_ + 4 > s_.size()) Fail("truncated \\u escape");
-          unsigned code = 0;
-          for (int i = 0; i < 4; ++i) {
-            const char h = s_[pos_++];
-            code <<= 4;
-            if (h >= '0' && h <= '9') code |= static_cast<unsigned>(h - '0');
-            else if (h >= 'a' && h <= 'f') code |= static_cast<unsigned>(h - 'a' + 10);
-            else if (h >= 'A' && h <= 'F') code |= static_cast<unsigned>(h - 'A' + 10);
-            else Fail("bad \\u escape");
-          }
-          // UTF-8 encode (labels are plain text; surrogate pairs are kept as two 3-byte sequences).
-          if (code < 0x80) {
-            out += static_cast<char>(code);
-          } else if (code < 0x800) {
-            out += static_cast<char>(0xc0 | (code >> 6));
-            out += static_cast<char>(0x80 | (code & 0x3f));
-          } else {
-            out += static_cast<char>(0xe0 | (code >> 12));
-            out += static_cast<char>(0x80 | ((code >> 6) & 0x3f));
-            out += static_cast<char>(0x80 | (code & 0x3f));
-          }
-          break;
-        }
-        default: Fail(std::string("bad escape '\\") + e + "'");
-      }
-    }
-  }
-
-  const std::string& s_;
-  std::size_t pos_ = 0;
-};
-
-[[noreturn]] void Bad(const Json& at, const std::string& what) {
-  throw Error(ErrorKind::kInvalidInput, "mask JSON: " + what + " (at byte " + std::to_string(at.offset) + ")");
-}
+std::string Indexed(const char* array, std::size_t i) { return std::string(array) + "[" + std::to_string(i) + "]"; }
 
 // A non-negative integer that a double holds exactly (JSON numbers are doubles to most readers).
-std::size_t Integer(const Json& v, const std::string& name) {
-  if (v.type != Json::Type::kNumber) Bad(v, name + " must be a number");
-  const std::string& t = v.text;
-  if (t.find_first_of(".eE") != std::string::npos || t[0] == '-')
-    Bad(v, name + " must be a non-negative integer, not " + t);
-  if (t.size() > 15) Bad(v, name + " = " + t + " is too large");
-  return static_cast<std::size_t>(std::strtoull(t.c_str(), nullptr, 10));
+std::size_t Integer(const Json& v, const std::string& name, const std::string& where = "") {
+  if (!v.is_number()) Bad(where, name + " must be a number");
+  if (!v.is_number_unsigned()) Bad(where, name + " must be a non-negative integer, not " + v.dump());
+  const auto u = v.get<std::uint64_t>();
+  if (u > 999'999'999'999'999ULL) Bad(where, name + " = " + std::to_string(u) + " is too large");
+  return static_cast<std::size_t>(u);
 }
 
-const Json* Member(const Json& object, const std::string& key) {
-  for (const auto& m : object.members)
-    if (m.first == key) return &m.second;
-  return nullptr;
+const Json* Member(const Json& object, const char* key) {
+  const auto it = object.find(key);
+  return it == object.end() ? nullptr : &*it;
 }
 
-const Json& Required(const Json& object, const std::string& key) {
+const Json& Required(const Json& object, const char* key, const std::string& where = "") {
   const Json* v = Member(object, key);
-  if (!v) Bad(object, "missing member \"" + key + "\"");
+  if (!v) Bad(where, std::string("missing member \"") + key + "\"");
   return *v;
 }
 
 const Json& Array(const Json& v, const std::string& name) {
-  if (v.type != Json::Type::kArray) Bad(v, name + " must be an array");
+  if (!v.is_array()) Bad("", name + " must be an array");
   return v;
 }
 
+// The library's parser, with the two rules it does not have: no member twice in an object (the library would keep
+// the last silently) and a bounded depth. Syntax errors name the byte offset.
+Json ParseMaskDocument(const std::string& text) {
+  std::vector<std::vector<std::string>> open_objects;  // the member names seen so far in each open object
+  const Json::parser_callback_t check = [&](int depth, Json::parse_event_t event, Json& parsed) {
+    if (depth > kMaxMaskDepth) Bad("", "nested too deeply");
+    switch (event) {
+      case Json::parse_event_t::object_start: open_objects.emplace_back(); break;
+      case Json::parse_event_t::object_end: open_objects.pop_back(); break;
+      case Json::parse_event_t::key: {
+        const std::string& key = parsed.get_ref<const std::string&>();
+        auto& seen = open_objects.back();
+        if (std::find(seen.begin(), seen.end(), key) != seen.end()) Bad("", "member \"" + key + "\" appears twice");
+        seen.push_back(key);
+        break;
+      }
+      default: break;
+    }
+    return true;
+  };
+  try {
+    return Json::parse(text, check);
+  } catch (const Json::parse_error& e) {
+    // e.what() is "[json.exception.parse_error.101] parse error at line L, column C: <what>"; keep <what>.
+    // e.byte counts the bytes read, the offending one included: its 0-based offset is one less.
+    std::string what = e.what();
+    if (const auto colon = what.find(": ", what.find("parse error")); colon != std::string::npos)
+      what = what.substr(colon + 2);
+    throw Error(ErrorKind::kInvalidInput,
+                "mask JSON: " + what + " (at byte " + std::to_string(e.byte > 0 ? e.byte - 1 : 0) + ")");
+  }
+}
+
 KnockoutMask Parse(const std::string& json, const std::size_t* expected_frames, const std::size_t* expected_markers) {
-  const Json doc = JsonParser(json).ParseDocument();
-  if (doc.type != Json::Type::kObject) Bad(doc, "the mask must be a JSON object");
+  const Json doc = ParseMaskDocument(json);
+  if (!doc.is_object()) Bad("", "the mask must be a JSON object");
   static const char* const kKnown[] = {"format", "version", "frames", "markers", "placement", "length", "count",
                                        "seed", "marker_indices", "labels", "windows", "removed"};
-  for (const auto& m : doc.members)
-    if (std::find_if(std::begin(kKnown), std::end(kKnown), [&](const char* k) { return m.first == k; }) ==
+  for (const auto& [key, value] : doc.items())
+    if (std::find_if(std::begin(kKnown), std::end(kKnown), [&](const char* k) { return key == k; }) ==
         std::end(kKnown))
-      Bad(m.second, "unknown member \"" + m.first + "\"");
+      Bad("", "unknown member \"" + key + "\"");
   const Json& format = Required(doc, "format");
-  if (format.type != Json::Type::kString || format.text != "gapfill-knockout-mask")
-    Bad(format, "\"format\" must be \"gapfill-knockout-mask\"");
+  if (format != "gapfill-knockout-mask") Bad("", "\"format\" must be \"gapfill-knockout-mask\"");
   const Json& version = Required(doc, "version");
-  if (Integer(version, "version") != 1) Bad(version, "unsupported version " + version.text + " (this reads 1)");
+  if (Integer(version, "version") != 1) Bad("", "unsupported version " + version.dump() + " (this reads 1)");
 
   KnockoutMask mask;
-  const Json& frames = Required(doc, "frames");
-  const Json& markers = Required(doc, "markers");
-  mask.frames = Integer(frames, "frames");
-  mask.markers = Integer(markers, "markers");
+  mask.frames = Integer(Required(doc, "frames"), "frames");
+  mask.markers = Integer(Required(doc, "markers"), "markers");
   if (expected_frames && mask.frames != *expected_frames)
-    Bad(frames, "the mask is for " + std::to_string(mask.frames) + " frames, the trial has " +
-                    std::to_string(*expected_frames));
+    Bad("", "the mask is for " + std::to_string(mask.frames) + " frames, the trial has " +
+                std::to_string(*expected_frames));
   if (expected_markers && mask.markers != *expected_markers)
-    Bad(markers, "the mask is for " + std::to_string(mask.markers) + " markers, the trial has " +
-                     std::to_string(*expected_markers));
-  if (mask.frames == 0 || mask.markers == 0) Bad(frames, "frames and markers must be at least 1");
+    Bad("", "the mask is for " + std::to_string(mask.markers) + " markers, the trial has " +
+                std::to_string(*expected_markers));
+  if (mask.frames == 0 || mask.markers == 0) Bad("", "frames and markers must be at least 1");
   if (mask.markers > kMaxMaskSamples / mask.frames)
-    Bad(frames, std::to_string(mask.frames) + " frames x " + std::to_string(mask.markers) +
-                    " markers is more than the 2^27 samples a mask may have");
+    Bad("", std::to_string(mask.frames) + " frames x " + std::to_string(mask.markers) +
+                " markers is more than the 2^27 samples a mask may have");
 
   if (const Json* p = Member(doc, "placement")) {
-    if (p->type != Json::Type::kString || (p->text != "middle" && p->text != "edge"))
-      Bad(*p, "\"placement\" must be \"middle\" or \"edge\"");
-    mask.spec.placement = p->text == "edge" ? GapPlacement::kEdge : GapPlacement::kMiddle;
+    if (*p != "middle" && *p != "edge") Bad("", "\"placement\" must be \"middle\" or \"edge\"");
+    mask.spec.placement = *p == "edge" ? GapPlacement::kEdge : GapPlacement::kMiddle;
   }
   if (const Json* p = Member(doc, "length")) mask.spec.length = Integer(*p, "length");
   if (const Json* p = Member(doc, "count")) mask.spec.markers = Integer(*p, "count");
   if (const Json* p = Member(doc, "seed")) {
-    const std::string& t = p->text;
-    if (p->type != Json::Type::kString || t.empty() || t.size() > 20 ||
-        t.find_first_not_of("0123456789") != std::string::npos)
-      Bad(*p, "\"seed\" must be a string of decimal digits");
+    const std::string t = p->is_string() ? p->get<std::string>() : "";
+    if (t.empty() || t.size() > 20 || t.find_first_not_of("0123456789") != std::string::npos)
+      Bad("", "\"seed\" must be a string of decimal digits");
     errno = 0;
     mask.spec.seed = std::strtoull(t.c_str(), nullptr, 10);
-    if (errno == ERANGE) Bad(*p, "\"seed\" does not fit in 64 bits");
+    if (errno == ERANGE) Bad("", "\"seed\" does not fit in 64 bits");
   }
   if (const Json* p = Member(doc, "windows")) {
-    for (const Json& w : Array(*p, "windows").items) {
-      if (w.type != Json::Type::kArray || w.items.size() != 2) Bad(w, "each window must be [first, last]");
-      const KnockoutWindow win{Integer(w.items[0], "window first"), Integer(w.items[1], "window last")};
+    const Json& windows = Array(*p, "windows");
+    for (std::size_t i = 0; i < windows.size(); ++i) {
+      const Json& w = windows[i];
+      const std::string at = Indexed("windows", i);
+      if (!w.is_array() || w.size() != 2) Bad(at, "each window must be [first, last]");
+      const KnockoutWindow win{Integer(w[0], "window first", at), Integer(w[1], "window last", at)};
       if (win.first > win.last || win.last >= mask.frames)
-        Bad(w, "window [" + std::to_string(win.first) + ", " + std::to_string(win.last) + "] is not within " +
-                   std::to_string(mask.frames) + " frames");
+        Bad(at, "window [" + std::to_string(win.first) + ", " + std::to_string(win.last) + "] is not within " +
+                    std::to_string(mask.frames) + " frames");
       mask.windows.push_back(win);
     }
   }
@@ -444,16 +298,19 @@ KnockoutMask Parse(const std::string& json, const std::size_t* expected_frames, 
   // Runs are collected, sorted and merged before marking, so overlapping runs cost no more than the mask's size.
   struct Run { std::size_t marker, first, last; };
   std::vector<Run> runs;
-  for (const Json& r : Array(Required(doc, "removed"), "removed").items) {
-    if (r.type != Json::Type::kObject) Bad(r, "each removed run must be an object {marker, first, last}");
-    const std::size_t m = Integer(Required(r, "marker"), "marker");
-    const std::size_t first = Integer(Required(r, "first"), "first");
-    const std::size_t last = Integer(Required(r, "last"), "last");
-    if (r.members.size() != 3) Bad(r, "a removed run has exactly the members marker, first and last");
-    if (m >= mask.markers) Bad(r, "marker " + std::to_string(m) + " is not below markers = " + std::to_string(mask.markers));
+  const Json& removed = Array(Required(doc, "removed"), "removed");
+  for (std::size_t i = 0; i < removed.size(); ++i) {
+    const Json& r = removed[i];
+    const std::string at = Indexed("removed", i);
+    if (!r.is_object()) Bad(at, "each removed run must be an object {marker, first, last}");
+    const std::size_t m = Integer(Required(r, "marker", at), "marker", at);
+    const std::size_t first = Integer(Required(r, "first", at), "first", at);
+    const std::size_t last = Integer(Required(r, "last", at), "last", at);
+    if (r.size() != 3) Bad(at, "a removed run has exactly the members marker, first and last");
+    if (m >= mask.markers) Bad(at, "marker " + std::to_string(m) + " is not below markers = " + std::to_string(mask.markers));
     if (first > last || last >= mask.frames)
-      Bad(r, "run " + std::to_string(first) + "-" + std::to_string(last) + " is not within " +
-                 std::to_string(mask.frames) + " frames");
+      Bad(at, "run " + std::to_string(first) + "-" + std::to_string(last) + " is not within " +
+                  std::to_string(mask.frames) + " frames");
     runs.push_back({m, first, last});
   }
   std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) {
@@ -470,17 +327,19 @@ KnockoutMask Parse(const std::string& json, const std::size_t* expected_frames, 
   }
 
   if (const Json* p = Member(doc, "marker_indices")) {
+    const Json& listed_json = Array(*p, "marker_indices");
     std::vector<std::size_t> listed;
-    for (const Json& i : Array(*p, "marker_indices").items) listed.push_back(Integer(i, "marker index"));
-    if (listed != mask.marker_indices) Bad(*p, "marker_indices disagree with the markers of \"removed\"");
+    for (std::size_t i = 0; i < listed_json.size(); ++i)
+      listed.push_back(Integer(listed_json[i], "marker index", Indexed("marker_indices", i)));
+    if (listed != mask.marker_indices) Bad("", "marker_indices disagree with the markers of \"removed\"");
   }
   if (const Json* p = Member(doc, "labels")) {
-    for (const Json& l : Array(*p, "labels").items) {
-      if (l.type != Json::Type::kString) Bad(l, "labels must be strings");
-      mask.labels.push_back(l.text);
+    for (const Json& l : Array(*p, "labels")) {
+      if (!l.is_string()) Bad("", "labels must be strings");
+      mask.labels.push_back(l.get<std::string>());
     }
     if (mask.labels.size() != mask.marker_indices.size())
-      Bad(*p, std::to_string(mask.labels.size()) + " labels for " + std::to_string(mask.marker_indices.size()) +
+      Bad("", std::to_string(mask.labels.size()) + " labels for " + std::to_string(mask.marker_indices.size()) +
                   " masked markers");
   }
   return mask;
@@ -489,32 +348,31 @@ KnockoutMask Parse(const std::string& json, const std::size_t* expected_frames, 
 }  // namespace
 
 std::string MaskToJson(const KnockoutMask& mask) {
-  std::ostringstream o;
-  o << "{\n  \"format\": \"gapfill-knockout-mask\",\n  \"version\": 1,\n  \"frames\": " << mask.frames
-    << ",\n  \"markers\": " << mask.markers << ",\n  \"placement\": \"" << GapPlacementName(mask.spec.placement)
-    << "\",\n  \"length\": " << mask.spec.length << ",\n  \"count\": " << mask.spec.markers << ",\n  \"seed\": \""
-    << mask.spec.seed << "\",\n  \"marker_indices\": [";
-  for (std::size_t i = 0; i < mask.marker_indices.size(); ++i) o << (i ? ", " : "") << mask.marker_indices[i];
-  o << "],\n  \"labels\": [";
-  for (std::size_t i = 0; i < mask.labels.size(); ++i) o << (i ? ", " : "") << Quote(mask.labels[i]);
-  o << "],\n  \"windows\": [";
-  for (std::size_t i = 0; i < mask.windows.size(); ++i)
-    o << (i ? ", " : "") << "[" << mask.windows[i].first << ", " << mask.windows[i].last << "]";
-  o << "],\n  \"removed\": [";
-  bool any = false;
+  Json windows = Json::array(), removed = Json::array();
+  for (const KnockoutWindow& w : mask.windows) windows.push_back({w.first, w.last});
   for (std::size_t m = 0; m < mask.markers; ++m) {
     std::size_t f = 0;
     while (f < mask.frames) {
       if (!mask.removed[f * mask.markers + m]) { ++f; continue; }
       std::size_t last = f;
       while (last + 1 < mask.frames && mask.removed[(last + 1) * mask.markers + m]) ++last;
-      o << (any ? "," : "") << "\n    {\"marker\": " << m << ", \"first\": " << f << ", \"last\": " << last << "}";
-      any = true;
+      removed.push_back({{"marker", m}, {"first", f}, {"last", last}});
       f = last + 1;
     }
   }
-  o << (any ? "\n  ]\n}\n" : "]\n}\n");
-  return o.str();
+  const Json doc = {{"format", "gapfill-knockout-mask"},
+                    {"version", 1},
+                    {"frames", mask.frames},
+                    {"markers", mask.markers},
+                    {"placement", std::string(GapPlacementName(mask.spec.placement))},
+                    {"length", mask.spec.length},
+                    {"count", mask.spec.markers},
+                    {"seed", std::to_string(mask.spec.seed)},
+                    {"marker_indices", mask.marker_indices},
+                    {"labels", mask.labels},
+                    {"windows", windows},
+                    {"removed", removed}};
+  return WriteJson(doc, {"removed"});
 }
 
 KnockoutMask MaskFromJson(const std::string& json) { return Parse(json, nullptr, nullptr); }

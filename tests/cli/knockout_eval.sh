@@ -35,7 +35,12 @@ grep -qx "gapfill: $walk: knockout (middle, 800 frames, 1 markers): the trial ha
 head -c 100 "$dir/m.json" >"$dir/broken.json"
 "$gapfill" eval --truth "$walk" --filled "$walk" --mask "$dir/broken.json" 2>"$dir/err"
 [ $? -eq 3 ] || fail "a truncated mask should exit 3"
-grep -q "^gapfill: $dir/broken.json: mask JSON: " "$dir/err" || fail "message: $(cat "$dir/err")"
+grep -q "^gapfill: $dir/broken.json: mask JSON: syntax error while parsing .* (at byte 100)$" "$dir/err" || fail "message: $(cat "$dir/err")"
+sed 's/"removed": \[/"removed": [{"marker": 0, "first": 5, "last": 99999},/' "$dir/m.json" >"$dir/outside.json"
+"$gapfill" eval --truth "$walk" --filled "$walk" --mask "$dir/outside.json" 2>"$dir/err"
+[ $? -eq 3 ] || fail "a mask with a run outside the trial should exit 3"
+grep -qx "gapfill: $dir/outside.json: mask JSON: removed\[0\]: run 5-99999 is not within 1500 frames" "$dir/err" \
+  || fail "message: $(cat "$dir/err")"
 "$synth" --frames 1400 --seed 3 -o "$dir/short.$ext" || fail "synth"
 "$gapfill" eval --truth "$dir/short.$ext" --filled "$walk" --mask "$dir/m.json" 2>"$dir/err"
 [ $? -eq 3 ] || fail "a mask of another trial should exit 3"

@@ -203,31 +203,65 @@ TEST(MaskJson, RoundTripsAndApplyMaskReproducesTheKnockout) {
   EXPECT_EQ(again.xyz, t.xyz);
 }
 
-TEST(MaskJson, RejectsMalformedInputNamingTheByte) {
+TEST(MaskJson, RejectsMalformedInputSayingWhereAndWhat) {
   const std::string ok = MaskToJson(Knockout(*std::make_unique<Trial>(FullTrial(100, 2)), {10, 1, GapPlacement::kEdge, 1}));
-  EXPECT_EQ(JsonErrorOf(ok.substr(0, 40)), "mask JSON: expected a quoted member name (at byte 40)");
-  EXPECT_EQ(JsonErrorOf("[1, 2]"), "mask JSON: the mask must be a JSON object (at byte 0)");
-  EXPECT_EQ(JsonErrorOf("{\"format\": \"x\"}"), "mask JSON: \"format\" must be \"gapfill-knockout-mask\" (at byte 11)");
+  // Syntax: the JSON library's reason and the byte offset where it stopped.
+  EXPECT_EQ(JsonErrorOf(ok.substr(0, 40)),
+            "mask JSON: syntax error while parsing object key - unexpected end of input; expected string literal "
+            "(at byte 40)");
+  EXPECT_EQ(JsonErrorOf("{\"a\": \"unterminated"),
+            "mask JSON: syntax error while parsing value - invalid string: missing closing quote; last read: "
+            "'\"unterminated' (at byte 19)");
+  EXPECT_EQ(JsonErrorOf("{\"labels\": [\"T\xeate\"]}"),
+            "mask JSON: syntax error while parsing value - invalid string: ill-formed UTF-8 byte; last read: "
+            "'\"T\xc3\xaat' (at byte 15)");  // the library stops at the byte after 0xEA; the message shows it as Latin-1
+  EXPECT_EQ(JsonErrorOf("{\"format\": 1, \"format\": 2}"), "mask JSON: member \"format\" appears twice");
+  EXPECT_EQ(JsonErrorOf(std::string(40, '[') + std::string(40, ']')), "mask JSON: nested too deeply");
+  // Content: the member or the element (removed[i], windows[i]) and the rule it breaks.
+  EXPECT_EQ(JsonErrorOf("[1, 2]"), "mask JSON: the mask must be a JSON object");
+  EXPECT_EQ(JsonErrorOf("{\"format\": \"x\"}"), "mask JSON: \"format\" must be \"gapfill-knockout-mask\"");
   EXPECT_EQ(JsonErrorOf("{\"format\": \"gapfill-knockout-mask\", \"version\": 1, \"frames\": 10, \"markers\": 2, "
                         "\"removed\": [{\"marker\": 2, \"first\": 0, \"last\": 3}]}"),
-            "mask JSON: marker 2 is not below markers = 2 (at byte 90)");
+            "mask JSON: removed[0]: marker 2 is not below markers = 2");
   EXPECT_EQ(JsonErrorOf("{\"format\": \"gapfill-knockout-mask\", \"version\": 1, \"frames\": 10, \"markers\": 2, "
-                        "\"removed\": [{\"marker\": 1, \"first\": 5, \"last\": 10}]}"),
-            "mask JSON: run 5-10 is not within 10 frames (at byte 90)");
+                        "\"removed\": [{\"marker\": 1, \"first\": 0, \"last\": 3}, {\"marker\": 1, \"first\": 5, \"last\": 10}]}"),
+            "mask JSON: removed[1]: run 5-10 is not within 10 frames");
+  EXPECT_EQ(JsonErrorOf("{\"format\": \"gapfill-knockout-mask\", \"version\": 1, \"frames\": 10, \"markers\": 2, "
+                        "\"windows\": [[0, 1.5]], \"removed\": []}"),
+            "mask JSON: windows[0]: window last must be a non-negative integer, not 1.5");
   EXPECT_EQ(JsonErrorOf("{\"format\": \"gapfill-knockout-mask\", \"version\": 1, \"frames\": 100000000, "
                         "\"markers\": 200, \"removed\": []}"),
-            "mask JSON: 100000000 frames x 200 markers is more than the 2^27 samples a mask may have (at byte 60)");
+            "mask JSON: 100000000 frames x 200 markers is more than the 2^27 samples a mask may have");
   EXPECT_EQ(JsonErrorOf("{\"format\": \"gapfill-knockout-mask\", \"version\": 1, \"frames\": -3, \"markers\": 2}"),
-            "mask JSON: frames must be a non-negative integer, not -3 (at byte 60)");
-  EXPECT_EQ(JsonErrorOf("{\"format\": \"gapfill-knockout-mask\", \"colour\": 1}"),
-            "mask JSON: unknown member \"colour\" (at byte 46)");
-  EXPECT_EQ(JsonErrorOf("{\"a\": \"unterminated"), "mask JSON: unterminated string (at byte 19)");
+            "mask JSON: frames must be a non-negative integer, not -3");
+  EXPECT_EQ(JsonErrorOf("{\"format\": \"gapfill-knockout-mask\", \"version\": 1, \"frames\": 1e20, \"markers\": 2}"),
+            "mask JSON: frames must be a non-negative integer, not 1e+20");
+  EXPECT_EQ(JsonErrorOf("{\"format\": \"gapfill-knockout-mask\", \"version\": 1, \"frames\": 10000000000000000, \"markers\": 2}"),
+            "mask JSON: frames = 10000000000000000 is too large");
+  EXPECT_EQ(JsonErrorOf("{\"format\": \"gapfill-knockout-mask\", \"colour\": 1}"), "mask JSON: unknown member \"colour\"");
   try {
     MaskFromJson(ok, 101, 2);
     ADD_FAILURE();
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), "mask JSON: the mask is for 100 frames, the trial has 101 (at byte 67)");
+    EXPECT_EQ(std::string(e.what()), "mask JSON: the mask is for 100 frames, the trial has 101");
   }
+}
+
+TEST(MaskJson, IsWrittenInGapfillsJsonLayout) {
+  KnockoutMask mask;
+  mask.frames = 10, mask.markers = 3;
+  mask.removed.assign(30, 0);
+  for (std::size_t f = 2; f <= 4; ++f) mask.removed[f * 3 + 1] = 1;
+  mask.removed[9 * 3 + 2] = 1;
+  mask.marker_indices = {1, 2};
+  mask.labels = {"B", "T\xc3\xaate"};
+  mask.windows = {{2, 4}};
+  mask.spec = {3, 2, GapPlacement::kMiddle, 18446744073709551615ULL};
+  EXPECT_EQ(MaskToJson(mask),
+            "{\n  \"format\": \"gapfill-knockout-mask\",\n  \"version\": 1,\n  \"frames\": 10,\n  \"markers\": 3,\n"
+            "  \"placement\": \"middle\",\n  \"length\": 3,\n  \"count\": 2,\n  \"seed\": \"18446744073709551615\",\n"
+            "  \"marker_indices\": [1, 2],\n  \"labels\": [\"B\", \"T\xc3\xaate\"],\n  \"windows\": [[2, 4]],\n"
+            "  \"removed\": [\n    {\"marker\": 1, \"first\": 2, \"last\": 4},\n    {\"marker\": 2, \"first\": 9, \"last\": 9}\n  ]\n}\n");
 }
 
 TEST(ApplyMask, RefusesToRemoveASampleTheTrialDoesNotHave) {

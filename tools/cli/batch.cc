@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -106,61 +107,45 @@ struct Row {
   bool complete() const { return (status == "filled" || status == "skipped") && samples_left == 0; }
 };
 
-// Seconds to the millisecond: the manifest is read by people too.
-std::string SecondsText(double seconds) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", seconds);
-  return buf;
-}
-
 std::string RowJson(const Row& r) {
-  std::ostringstream o;
-  o << "{\"file\": " << JsonString(r.file) << ", \"status\": " << JsonString(r.status)
-    << ", \"method\": " << JsonString(r.method) << ", \"samples_filled\": " << r.samples_filled
-    << ", \"samples_left\": " << r.samples_left << ", \"gaps\": " << r.gaps << ", \"gaps_filled\": " << r.gaps_filled
-    << ", \"seconds\": " << SecondsText(r.seconds) << ", \"message\": " << JsonString(r.message)
-    << ", \"options\": " << JsonString(r.options) << "}\n";
-  return o.str();
+  const Json row = {{"file", r.file},
+                    {"status", r.status},
+                    {"method", r.method},
+                    {"samples_filled", r.samples_filled},
+                    {"samples_left", r.samples_left},
+                    {"gaps", r.gaps},
+                    {"gaps_filled", r.gaps_filled},
+                    {"seconds", std::round(r.seconds * 1000.0) / 1000.0},  // to the millisecond: people read it too
+                    {"message", r.message},
+                    {"options", r.options}};
+  return WriteJsonLine(row) + "\n";
 }
 
-// Reads back a field of a row RowJson wrote (strings with its escapes, or unsigned numbers); nullopt if absent.
-std::optional<std::string> Field(const std::string& line, const std::string& name) {
-  const std::string key = "\"" + name + "\": ";
-  const auto at = line.find(key);
-  if (at == std::string::npos) return std::nullopt;
-  std::size_t i = at + key.size();
-  std::string value;
-  if (i < line.size() && line[i] == '"') {
-    for (++i; i < line.size() && line[i] != '"'; ++i) {
-      if (line[i] != '\\' || i + 1 >= line.size()) { value += line[i]; continue; }
-      const char c = line[++i];
-      if (c == 'n') value += '\n';
-      else if (c == 't') value += '\t';
-      else if (c == 'r') value += '\r';
-      else if (c == 'u' && i + 4 < line.size()) value += static_cast<char>(std::stoi(line.substr(i + 1, 4), nullptr, 16)), i += 4;
-      else value += c;
-    }
-    return value;
-  }
-  while (i < line.size() && (std::isdigit(static_cast<unsigned char>(line[i])) || line[i] == '.')) value += line[i++];
-  return value;
-}
-
-// The last row for each file in an earlier manifest (a journal may hold several); lines that are not rows of ours
-// (a run killed mid-line) are ignored.
+// The last row for each file in an earlier manifest (a journal may hold several), keyed by the file as written
+// (ValidUtf8 of its relative path); lines that are not rows of ours (a run killed mid-line) are ignored.
 std::map<std::string, Row> ReadManifest(const fs::path& path) {
   std::map<std::string, Row> rows;
   std::ifstream in(path);
   for (std::string line; std::getline(in, line);) {
-    const auto file = Field(line, "file"), status = Field(line, "status"), options = Field(line, "options");
-    if (!file || !status || !options || line.back() != '}') continue;
+    const Json j = Json::parse(line, nullptr, /*allow_exceptions=*/false);
+    if (!j.is_object()) continue;
+    auto text = [&](const char* name) -> std::optional<std::string> {
+      const auto it = j.find(name);
+      if (it == j.end() || !it->is_string()) return std::nullopt;
+      return it->get<std::string>();
+    };
+    auto count = [&](const char* name) -> std::size_t {
+      const auto it = j.find(name);
+      return it != j.end() && it->is_number_unsigned() ? it->get<std::size_t>() : 0;
+    };
+    const auto file = text("file"), status = text("status"), options = text("options");
+    if (!file || !status || !options) continue;
     Row r;
     r.file = *file, r.status = *status, r.options = *options;
-    r.method = Field(line, "method").value_or("");
-    r.message = Field(line, "message").value_or("");
-    auto number = [&](const char* name) { return std::strtoul(Field(line, name).value_or("").c_str(), nullptr, 10); };
-    r.samples_filled = number("samples_filled"), r.samples_left = number("samples_left");
-    r.gaps = number("gaps"), r.gaps_filled = number("gaps_filled");
+    r.method = text("method").value_or("");
+    r.message = text("message").value_or("");
+    r.samples_filled = count("samples_filled"), r.samples_left = count("samples_left");
+    r.gaps = count("gaps"), r.gaps_filled = count("gaps_filled");
     rows[r.file] = r;
   }
   return rows;
@@ -294,7 +279,7 @@ int FillBatch(const Args& args, const FillOptions& options) {
     std::lock_guard<std::mutex> guard(lock);
     journal << RowJson(row) << std::flush;
     if (row.status == "failed") std::fprintf(stderr, "%sgapfill: %s: %s\n", terminal ? "\r\033[K" : "",
-                                             items[i].input.string().c_str(), row.message.c_str());
+                                             ValidUtf8(items[i].input.string()).c_str(), row.message.c_str());
     rows[i] = std::move(row);
     ++done;
     if (terminal) {
@@ -330,7 +315,7 @@ int FillBatch(const Args& args, const FillOptions& options) {
       row.method = options.method;
       const auto t0 = std::chrono::steady_clock::now();
       if (!force) {
-        const auto e = earlier.find(item.relative);
+        const auto e = earlier.find(ValidUtf8(item.relative));
         std::error_code e1, e2;
         if (e != earlier.end() && e->second.options == key && e->second.status != "failed" &&
             fs::last_write_time(out, e1) > fs::last_write_time(item.input, e2) && !e1 && !e2) {

@@ -196,33 +196,40 @@ void PrintProtocol(const ProtocolResult& result, const std::vector<std::string>&
 
 std::string ProtocolJson(const ProtocolResult& result, const ProtocolOptions& options, const std::string& metric,
                          const std::string& calibration) {
-  std::ostringstream o;
-  o << "{\n  \"placement\": \"" << GapPlacementName(options.placement) << "\",\n  \"metric\": \"" << metric
-    << "\",\n  \"seed\": \"" << options.seed << "\",\n  \"calibration\": \"" << calibration << "\",\n  \"runs\": [";
-  for (std::size_t i = 0; i < result.runs.size(); ++i) {
-    const ProtocolRun& r = result.runs[i];
-    o << (i ? "," : "") << "\n    {\"file\": " << JsonString(r.trial) << ", \"length\": " << r.length
-      << ", \"markers\": " << r.markers << ", \"combination\": " << r.combination << ", \"seed\": \"" << r.seed
-      << "\", \"method\": " << JsonString(r.method) << ", \"rmse_marker_mm\": "
-      << JsonNumber(r.metrics.rmse_marker_mm) << ", \"rmse_pose_mm\": " << JsonNumber(r.metrics.rmse_pose_mm)
-      << ", \"max_error_mm\": " << JsonNumber(r.metrics.max_error_mm) << ", \"samples\": " << r.metrics.samples
-      << ", \"unfilled_samples\": " << r.metrics.unfilled_samples << ", \"seconds\": " << JsonNumber(r.seconds);
+  Json runs = Json::array();
+  for (const ProtocolRun& r : result.runs) {
+    Json run = {{"file", r.trial},
+                {"length", r.length},
+                {"markers", r.markers},
+                {"combination", r.combination},
+                {"seed", std::to_string(r.seed)},
+                {"method", r.method},
+                {"rmse_marker_mm", r.metrics.rmse_marker_mm},
+                {"rmse_pose_mm", r.metrics.rmse_pose_mm},
+                {"max_error_mm", r.metrics.max_error_mm},
+                {"samples", r.metrics.samples},
+                {"unfilled_samples", r.metrics.unfilled_samples},
+                {"seconds", r.seconds}};
     if (!r.gaps.empty()) {
-      o << ", \"gaps\": [";
-      for (std::size_t k = 0; k < r.gaps.size(); ++k) {
-        const GapEstimate& g = r.gaps[k];
-        o << (k ? ", " : "") << "{\"marker\": " << g.marker << ", \"first\": " << g.first << ", \"last\": " << g.last
-          << ", \"method\": " << JsonString(g.method) << ", \"estimated_error_mm\": " << JsonNumber(g.estimated_mm)
-          << ", \"rmse_mm\": " << JsonNumber(g.measured_mm) << "}";
-      }
-      o << "]";
+      Json gaps = Json::array();
+      for (const GapEstimate& g : r.gaps)
+        gaps.push_back({{"marker", g.marker},
+                        {"first", g.first},
+                        {"last", g.last},
+                        {"method", g.method},
+                        {"estimated_error_mm", g.estimated_mm},
+                        {"rmse_mm", g.measured_mm}});
+      run["gaps"] = std::move(gaps);
     }
-    o << "}";
+    runs.push_back(std::move(run));
   }
-  o << (result.runs.empty() ? "" : "\n  ") << "],\n  \"notes\": [";
-  for (std::size_t i = 0; i < result.notes.size(); ++i) o << (i ? ", " : "") << JsonString(result.notes[i]);
-  o << "]\n}\n";
-  return o.str();
+  const Json doc = {{"placement", std::string(GapPlacementName(options.placement))},
+                    {"metric", metric},
+                    {"seed", std::to_string(options.seed)},
+                    {"calibration", calibration},
+                    {"runs", runs},
+                    {"notes", result.notes}};
+  return WriteJson(doc, {"runs"});
 }
 
 
@@ -302,27 +309,35 @@ void PrintOcclusions(const OcclusionResult& result, const std::vector<std::strin
 }
 
 std::string OcclusionJson(const OcclusionResult& result, const OcclusionOptions& options) {
-  std::ostringstream o;
-  o << "{\n  \"experiment\": \"real-occlusions\",\n  \"seed\": \"" << options.seed
-    << "\",\n  \"combinations\": " << options.combinations << ",\n  \"implausible_share\": "
-    << JsonNumber(kImplausibleShare) << ",\n  \"runs\": [";
-  for (std::size_t i = 0; i < result.runs.size(); ++i) {
-    const OcclusionRun& r = result.runs[i];
+  Json runs = Json::array();
+  for (const OcclusionRun& r : result.runs) {
     const OcclusionScore& s = r.score;
-    o << (i ? "," : "") << "\n    {\"recording\": " << JsonString(r.recording) << ", \"trial\": "
-      << JsonString(r.trial) << ", \"combination\": " << r.combination << ", \"seed\": \"" << r.seed
-      << "\", \"offset\": " << r.offset << ", \"joined\": " << (r.joined ? "true" : "false")
-      << ", \"method\": " << JsonString(r.method) << ", \"removed\": " << s.removed << ", \"filled\": " << s.filled
-      << ", \"removed_supported\": " << s.removed_supported << ", \"filled_supported\": " << s.filled_supported
-      << ", \"coverage\": " << JsonNumber(s.coverage()) << ", \"coverage_supported\": "
-      << JsonNumber(s.coverage_supported()) << ", \"implausible\": " << s.implausible
-      << ", \"rmse_mm\": " << JsonNumber(s.rmse_mm) << ", \"worst_error_mm\": " << JsonNumber(s.worst_error_mm)
-      << ", \"diagonal_mm\": " << JsonNumber(s.diagonal_mm) << ", \"seconds\": " << JsonNumber(r.seconds) << "}";
+    runs.push_back({{"recording", r.recording},
+                    {"trial", r.trial},
+                    {"combination", r.combination},
+                    {"seed", std::to_string(r.seed)},
+                    {"offset", r.offset},
+                    {"joined", r.joined},
+                    {"method", r.method},
+                    {"removed", s.removed},
+                    {"filled", s.filled},
+                    {"removed_supported", s.removed_supported},
+                    {"filled_supported", s.filled_supported},
+                    {"coverage", s.coverage()},
+                    {"coverage_supported", s.coverage_supported()},
+                    {"implausible", s.implausible},
+                    {"rmse_mm", s.rmse_mm},
+                    {"worst_error_mm", s.worst_error_mm},
+                    {"diagonal_mm", s.diagonal_mm},
+                    {"seconds", r.seconds}});
   }
-  o << (result.runs.empty() ? "" : "\n  ") << "],\n  \"notes\": [";
-  for (std::size_t i = 0; i < result.notes.size(); ++i) o << (i ? ", " : "") << JsonString(result.notes[i]);
-  o << "]\n}\n";
-  return o.str();
+  const Json doc = {{"experiment", "real-occlusions"},
+                    {"seed", std::to_string(options.seed)},
+                    {"combinations", options.combinations},
+                    {"implausible_share", kImplausibleShare},
+                    {"runs", runs},
+                    {"notes", result.notes}};
+  return WriteJson(doc, {"runs"});
 }
 
 // bench --masks-from RECORDING (repeatable) COMPLETE... [--methods] [--seed] [--combos] [--json].

@@ -1,4 +1,5 @@
-// Shared pieces of the gapfill command-line tool: argument parsing, reading and writing files, JSON output.
+// Shared pieces of the gapfill command-line tool: argument parsing, reading and writing files. JSON output is
+// built with gapfill/json.h.
 #pragma once
 
 #include <cstdint>
@@ -9,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "gapfill/error.h"
+#include "gapfill/json.h"
 #include "gapfill/knockout.h"
 #include "gapfill/trial.h"
 
@@ -22,9 +25,10 @@ constexpr int kCannotWrite = 4;  // an output that cannot be written
 constexpr int kIncomplete = 5;   // a batch ran, but not every file was filled completely (its manifest says which)
 
 // Thrown by commands; main() prints "gapfill: <file>: <message>" (or "gapfill: <message>") and exits with status.
+// The file and the message are kept as valid UTF-8 (ValidUtf8), whatever bytes a path or an argument holds.
 struct Failure : std::runtime_error {
-  Failure(int status_, std::string file_, const std::string& message)
-      : std::runtime_error(message), status(status_), file(std::move(file_)) {}
+  Failure(int status_, const std::string& file_, const std::string& message)
+      : std::runtime_error(ValidUtf8(message)), status(status_), file(ValidUtf8(file_)) {}
   int status;
   std::string file;
 };
@@ -48,10 +52,6 @@ std::vector<std::uint8_t> ReadBytes(const std::string& path);              // Fa
 Trial ReadTrialFile(const std::string& path);                              // Failure(kBadInput) with the reason
 void WriteTrialFile(const Trial& trial, const std::string& path);          // format from the extension
 void WriteTextFile(const std::string& path, const std::string& text);      // Failure(kCannotWrite)
-
-// A small JSON writer: objects and arrays with correct escaping; numbers printed to round-trip.
-std::string JsonString(const std::string& s);
-std::string JsonNumber(double v);  // NaN/inf become null
 
 // The commands. Each returns the exit status.
 int Info(const std::vector<std::string>& argv);

@@ -13,26 +13,30 @@ namespace gapfill::cli {
 namespace {
 
 std::string ReportJson(const std::string& input, const Trial& t, const FillReport& r) {
-  std::ostringstream o;
-  o << "{\n  \"input\": " << JsonString(input) << ",\n  \"method\": " << JsonString(r.method)
-    << ",\n  \"samples_missing\": " << r.samples_missing << ",\n  \"samples_filled\": " << r.samples_filled
-    << ",\n  \"seconds\": " << JsonNumber(r.seconds) << ",\n  \"notes\": [";
-  for (std::size_t i = 0; i < r.notes.size(); ++i) o << (i ? ", " : "") << JsonString(r.notes[i]);
-  o << "],\n  \"gaps\": [";
-  for (std::size_t i = 0; i < r.gaps.size(); ++i) {
-    const GapReport& g = r.gaps[i];
-    o << (i ? "," : "") << "\n    {\"marker\": " << JsonString(t.labels[g.gap.marker]) << ", \"first\": " << g.gap.first
-      << ", \"last\": " << g.gap.last << ", \"method\": " << JsonString(g.method)
-      << ", \"status\": " << JsonString(std::string(GapStatusName(g.status)))
-      << ", \"filled_samples\": " << g.filled_samples << ", \"reason\": " << JsonString(g.reason)
-      << ", \"estimated_error_mm\": " << JsonNumber(g.estimated_error_mm) << ", \"left\": [";
-    for (std::size_t k = 0; k < g.left.size(); ++k)
-      o << (k ? ", " : "") << "{\"first\": " << g.left[k].first << ", \"last\": " << g.left[k].last
-        << ", \"reason\": " << JsonString(g.left[k].reason) << "}";
-    o << "]}";
+  Json gaps = Json::array();
+  for (const GapReport& g : r.gaps) {
+    Json left = Json::array();
+    for (const LeftStretch& s : g.left) left.push_back({{"first", s.first}, {"last", s.last}, {"reason", s.reason}});
+    Json gap = {{"marker", t.labels[g.gap.marker]},
+                {"first", g.gap.first},
+                {"last", g.gap.last},
+                {"method", g.method},
+                {"status", std::string(GapStatusName(g.status))},
+                {"filled_samples", g.filled_samples},
+                {"reason", g.reason},
+                {"estimated_error_mm", g.estimated_error_mm},
+                {"left", left}};
+    if (!g.sigma_mm.empty()) gap["sigma_mm"] = g.sigma_mm;  // one value per frame of the gap; NaN is written null
+    gaps.push_back(std::move(gap));
   }
-  o << (r.gaps.empty() ? "]\n}\n" : "\n  ]\n}\n");
-  return o.str();
+  const Json doc = {{"input", input},
+                    {"method", r.method},
+                    {"samples_missing", r.samples_missing},
+                    {"samples_filled", r.samples_filled},
+                    {"seconds", r.seconds},
+                    {"notes", r.notes},
+                    {"gaps", gaps}};
+  return WriteJson(doc, {"gaps"});
 }
 
 }  // namespace

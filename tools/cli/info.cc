@@ -18,30 +18,28 @@ int Info(const std::vector<std::string>& argv) {
     if (p.kind != PointKind::kMarker) others.push_back(&p);
 
   if (args.has("json")) {
-    std::ostringstream o;
-    o << "{\n  \"file\": " << JsonString(path) << ",\n  \"format\": " << JsonString(std::string(FormatName(t.source.format)))
-      << ",\n  \"variant\": " << JsonString(t.source.variant) << ",\n  \"markers\": [";
-    for (std::size_t m = 0; m < t.markers(); ++m) o << (m ? ", " : "") << JsonString(t.labels[m]);
-    o << "],\n  \"file_labels\": [";
-    for (std::size_t m = 0; m < t.markers(); ++m) o << (m ? ", " : "") << JsonString(t.file_labels[m]);
-    o << "],\n  \"other_points\": [";
-    for (std::size_t i = 0; i < others.size(); ++i)
-      o << (i ? ", " : "") << "{\"label\": " << JsonString(others[i]->label)
-        << ", \"kind\": " << JsonString(std::string(PointKindName(others[i]->kind))) << "}";
-    o << "],\n  \"frames\": " << t.frames << ",\n  \"declared_frames\": " << t.source.declared_frames
-      << ",\n  \"first_frame\": " << t.first_frame << ",\n  \"rate\": " << JsonNumber(t.rate)
-      << ",\n  \"units\": " << JsonString(std::string(UnitsName(t.units)))
-      << ",\n  \"analog_channels\": " << t.source.analog_channels
-      << ",\n  \"analog_rate\": " << JsonNumber(t.source.analog_rate)
-      << ",\n  \"missing_fraction\": " << JsonNumber(MissingFraction(t)) << ",\n  \"notes\": [";
-    for (std::size_t i = 0; i < t.source.notes.size(); ++i) o << (i ? ", " : "") << JsonString(t.source.notes[i]);
-    o << "],\n  \"gaps\": [";
-    for (std::size_t i = 0; i < gaps.size(); ++i)
-      o << (i ? "," : "") << "\n    {\"marker\": " << JsonString(t.labels[gaps[i].marker])
-        << ", \"marker_index\": " << gaps[i].marker << ", \"first\": " << gaps[i].first
-        << ", \"last\": " << gaps[i].last << "}";
-    o << (gaps.empty() ? "]\n}\n" : "\n  ]\n}\n");
-    std::cout << o.str();
+    Json other_points = Json::array(), gap_rows = Json::array();
+    for (const PointChannel* p : others)
+      other_points.push_back({{"label", p->label}, {"kind", std::string(PointKindName(p->kind))}});
+    for (const Gap& g : gaps)
+      gap_rows.push_back({{"marker", t.labels[g.marker]}, {"marker_index", g.marker}, {"first", g.first}, {"last", g.last}});
+    const Json doc = {{"file", path},
+                      {"format", std::string(FormatName(t.source.format))},
+                      {"variant", t.source.variant},
+                      {"markers", t.labels},
+                      {"file_labels", t.file_labels},
+                      {"other_points", other_points},
+                      {"frames", t.frames},
+                      {"declared_frames", t.source.declared_frames},
+                      {"first_frame", t.first_frame},
+                      {"rate", t.rate},
+                      {"units", std::string(UnitsName(t.units))},
+                      {"analog_channels", t.source.analog_channels},
+                      {"analog_rate", t.source.analog_rate},
+                      {"missing_fraction", MissingFraction(t)},
+                      {"notes", t.source.notes},
+                      {"gaps", gap_rows}};
+    std::cout << WriteJson(doc, {"gaps"});
     return kOk;
   }
 

@@ -141,13 +141,15 @@ int Eval(const std::vector<std::string>& argv) {
     throw Failure(kBadInput, filled_path, e.what());
   }
   if (args.has("json")) {
-    std::cout << "{\"rmse_marker_mm\": " << JsonNumber(m.rmse_marker_mm) << ", \"rmse_pose_mm\": "
-              << JsonNumber(m.rmse_pose_mm) << ", \"max_error_mm\": " << JsonNumber(m.max_error_mm)
-              << ", \"samples\": " << m.samples << ", \"frames\": " << m.frames
-              << ", \"unfilled_samples\": " << m.unfilled_samples << ", \"penalty_sq_mm2\": ["
-              << JsonNumber(m.penalty_sq_mm2[0]) << ", " << JsonNumber(m.penalty_sq_mm2[1]) << ", "
-              << JsonNumber(m.penalty_sq_mm2[2]) << "], \"penalty_from_bounding_box\": "
-              << (m.penalty_from_bounding_box ? "true" : "false") << "}\n";
+    const Json doc = {{"rmse_marker_mm", m.rmse_marker_mm},
+                      {"rmse_pose_mm", m.rmse_pose_mm},
+                      {"max_error_mm", m.max_error_mm},
+                      {"samples", m.samples},
+                      {"frames", m.frames},
+                      {"unfilled_samples", m.unfilled_samples},
+                      {"penalty_sq_mm2", m.penalty_sq_mm2},
+                      {"penalty_from_bounding_box", m.penalty_from_bounding_box}};
+    std::cout << WriteJsonLine(doc) << "\n";
     return kOk;
   }
   std::printf("rmse per marker: %.3f mm   (sqrt of the mean squared error over removed samples)\n", m.rmse_marker_mm);

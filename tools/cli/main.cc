@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  std::fprintf(stderr, "gapfill: unknown command '%s'\n", name.c_str());
+  std::fprintf(stderr, "gapfill: unknown command '%s'\n", gapfill::ValidUtf8(name).c_str());
   PrintUsage(stderr);
   return gapfill::cli::kUsage;
 }

@@ -4,8 +4,8 @@ gapfill_deps() {
   local want=()
   for group in "$@"; do
     case "$group" in
-      native) want+=(cmake ninja-build g++ pkg-config ccache libceres-dev libeigen3-dev libgtest-dev libbenchmark-dev) ;;
-      wasm) want+=(emscripten) ;;
+      native) want+=(cmake ninja-build g++ pkg-config ccache libceres-dev libeigen3-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev) ;;
+      wasm) want+=(emscripten nlohmann-json3-dev) ;;
       web) want+=(chromium) ;;
       serve) want+=(python3) ;;
       cluster) want+=(slurm-wlm munge parallel) ;;  # tests/cli/cluster_*.sh: a private single-node Slurm, GNU parallel
