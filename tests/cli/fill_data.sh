@@ -19,5 +19,17 @@ grep -q "gaps: *3 found, 1 filled, 2 partly filled, 0 not filled" "$tmp/stdout" 
 grep -q "left: .* in 2 gaps: the marker is measured together with other markers on too few frames" "$tmp/stdout" \
   || fail "no reason for the ghost's frames left: $(cat "$tmp/stdout")"
 grep -q '"method": "gomes2021"' "$tmp/report.json" || fail "JSON report lacks the method"
+# The report is JSON a strict UTF-8 reader takes; a gap's sigma_mm, where the method estimates one, has a value (or
+# null) per frame of the gap.
+node -e '
+  const text = new TextDecoder("utf-8", { fatal: true }).decode(require("fs").readFileSync(process.argv[1]));
+  const r = JSON.parse(text);
+  if (r.gaps.length !== 3) throw new Error("gaps: " + r.gaps.length);
+  for (const g of r.gaps) {
+    if (!Array.isArray(g.left) || typeof g.status !== "string") throw new Error("gap: " + JSON.stringify(g));
+    if ("sigma_mm" in g && (g.sigma_mm.length !== g.last - g.first + 1 || !g.sigma_mm.every((v) => v === null || v >= 0)))
+      throw new Error("sigma_mm of " + g.marker + ": " + JSON.stringify(g.sigma_mm).slice(0, 200));
+  }
+' "$tmp/report.json" || fail "JSON report: $(head -c 600 "$tmp/report.json")"
 "$bin" info "$tmp/out.c3d" >"$tmp/info" || fail "the output cannot be read back"
 echo "fill data: all checks passed"

@@ -6,12 +6,29 @@
 
 namespace gapfill::testing {
 
+void ExpectIdenticalTrials(const Trial& e, const Trial& a) {
+  ASSERT_EQ(e.markers(), a.markers());
+  ASSERT_EQ(e.frames, a.frames);
+  EXPECT_EQ(e.labels, a.labels);
+  EXPECT_EQ(e.file_labels, a.file_labels);
+  EXPECT_EQ(e.rate, a.rate);
+  EXPECT_EQ(e.units, a.units);
+  EXPECT_EQ(e.first_frame, a.first_frame);
+  ASSERT_EQ(e.state.size(), a.state.size());
+  std::size_t differing = 0;
+  for (std::size_t s = 0; s < e.state.size(); ++s) {
+    if (e.state[s] != a.state[s]) ++differing;
+    for (int k = 0; k < 3; ++k)
+      if (std::memcmp(&e.xyz[s * 3 + k], &a.xyz[s * 3 + k], sizeof(double)) != 0) {
+        if (++differing <= 5)
+          ADD_FAILURE() << "sample " << s << " axis " << k << ": " << e.xyz[s * 3 + k] << " vs " << a.xyz[s * 3 + k];
+      }
+  }
+  EXPECT_EQ(differing, 0u) << "samples differ in state or bits";
+}
+
 void ExpectSameFill(const FillResult& other, const FillResult& whole) {
-  ASSERT_EQ(other.trial.xyz.size(), whole.trial.xyz.size());
-  EXPECT_EQ(std::memcmp(other.trial.xyz.data(), whole.trial.xyz.data(), whole.trial.xyz.size() * sizeof(double)), 0)
-      << "coordinates differ";
-  EXPECT_TRUE(other.trial.state == whole.trial.state);
-  EXPECT_EQ(other.trial.labels, whole.trial.labels);
+  ExpectIdenticalTrials(whole.trial, other.trial);
   const FillReport &a = other.report, &b = whole.report;
   EXPECT_EQ(a.method, b.method);
   EXPECT_EQ(a.samples_missing, b.samples_missing);

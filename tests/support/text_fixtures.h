@@ -1,5 +1,5 @@
 // Helpers for the text-format tests: bytes from strings, trials with awkward values, and comparisons of trials
-// sample by sample (bit for bit, or within a tolerance in the trial's units).
+// sample by sample (within a tolerance in the trial's units; bit for bit is same_fill.h's ExpectIdenticalTrials).
 #pragma once
 
 #include <cstdint>
@@ -10,6 +10,7 @@
 #include "gapfill/error.h"
 #include "gapfill/trial.h"
 #include "gtest/gtest.h"
+#include "same_fill.h"  // ExpectIdenticalTrials
 
 namespace gapfill::testing {
 
@@ -20,9 +21,6 @@ std::string Text(const std::vector<std::uint8_t>& bytes);
 // duplicated file label, first frame 17 and a rate of 120 Hz; some coordinates set to values that stress number
 // printing (negative zero, 1e-300, 123456789.123456789, 0.1 + 0.2).
 Trial AwkwardTrial();
-
-// Same labels, file labels, rate, units, first frame, frames, states; coordinates bit-identical.
-void ExpectIdenticalTrials(const Trial& expected, const Trial& actual);
 
 // How ExpectSameSamples matches file labels.
 enum class LabelMatch { kSame, kSameWithoutSubject /* "Derrick:C7" == "C7" */, kNotCompared };
