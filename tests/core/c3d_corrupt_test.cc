@@ -184,18 +184,6 @@ TEST(C3dCorrupt, ParameterDimensionsBeyondTheFile) {
   EXPECT_EQ(ErrorOf(damaged), where + ": its dimensions claim 300 bytes of values but the next record starts after 3");
 }
 
-TEST(C3dCorrupt, MessageNamingARecordWithBytesThatAreNotUtf8IsValidUtf8) {
-  const auto bytes = BuildC3d(C3dSpec{});
-  const c3d::Layout L = c3d::ParseLayout(bytes);
-  const c3d::Parameter* used = L.Find("POINT", "USED");
-  ASSERT_NE(used, nullptr);
-  auto damaged = bytes;
-  damaged[used->record_offset + 3] = 0xC9;       // "USED" becomes "U\xc9ED": a Latin-1 byte, not UTF-8
-  damaged[used->data_offset - 2] = 7;            // and a data type no reader knows
-  EXPECT_EQ(ErrorOf(damaged), "parameter section: record \"U\xc3\x89" "ED\" at byte " + std::to_string(used->record_offset) +
-                                  ": data type 7 is not -1 (char), 1 (byte), 2 (int16) or 4 (float)");
-}
-
 TEST(C3dCorrupt, ParameterWithUnknownTypeOrTooManyDimensions) {
   const auto bytes = BuildC3d(C3dSpec{});
   const c3d::Layout L = c3d::ParseLayout(bytes);
@@ -209,6 +197,13 @@ TEST(C3dCorrupt, ParameterWithUnknownTypeOrTooManyDimensions) {
   damaged = bytes;
   damaged[type_at + 1] = 9;
   EXPECT_EQ(ErrorOf(damaged), where + ": 9 dimensions (at most 7 are allowed)");
+  // A name holding a byte that is not UTF-8 (0xC9, Latin-1 "É") is quoted as that character: the message stays
+  // valid UTF-8 for the terminal and the page.
+  damaged = bytes;
+  damaged[used->record_offset + 3] = 0xC9;
+  damaged[type_at] = 7;
+  EXPECT_EQ(ErrorOf(damaged), "parameter section: record \"U\xc3\x89" "ED\" at byte " + std::to_string(used->record_offset) +
+                                  ": data type 7 is not -1 (char), 1 (byte), 2 (int16) or 4 (float)");
 }
 
 TEST(C3dCorrupt, AbsurdPointCountLeavesNoCompleteFrame) {

@@ -1,6 +1,7 @@
 #include "same_fill.h"
 
 #include <cstring>
+#include <tuple>
 
 #include "gtest/gtest.h"
 
@@ -30,11 +31,9 @@ void ExpectIdenticalTrials(const Trial& e, const Trial& a) {
 void ExpectSameFill(const FillResult& other, const FillResult& whole) {
   ExpectIdenticalTrials(whole.trial, other.trial);
   const FillReport &a = other.report, &b = whole.report;
-  EXPECT_EQ(a.method, b.method);
-  EXPECT_EQ(a.samples_missing, b.samples_missing);
-  EXPECT_EQ(a.samples_filled, b.samples_filled);
-  EXPECT_EQ(a.cancelled, b.cancelled);
-  EXPECT_EQ(a.notes, b.notes);
+  EXPECT_EQ(std::tie(a.method, a.samples_missing, a.samples_filled, a.cancelled, a.notes),
+            std::tie(b.method, b.samples_missing, b.samples_filled, b.cancelled, b.notes))
+      << "report (method, samples missing, samples filled, cancelled, notes)";
   ASSERT_EQ(a.gaps.size(), b.gaps.size());
   for (std::size_t i = 0; i < a.gaps.size(); ++i) {
     EXPECT_TRUE(a.gaps[i].gap == b.gaps[i].gap);
