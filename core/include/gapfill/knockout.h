@@ -88,10 +88,12 @@ std::uint64_t KnockoutSeed(std::uint64_t base, std::string_view trial_name, std:
 // was made. The seed is a string because JSON numbers do not hold 64-bit integers exactly.
 std::string MaskToJson(const KnockoutMask& mask);
 
-// Parses MaskToJson's output. Throws Error(kInvalidInput) on malformed JSON (naming the byte offset), a missing
-// or mistyped field, runs outside frames × markers, or dimensions above 2^27 samples (so a corrupt file cannot
-// make it allocate gigabytes). The second form also requires the mask's frames and markers to equal
-// `expected_frames` and `expected_markers` (the trial it will be applied to) before allocating anything.
+// Parses MaskToJson's output (with nlohmann/json). Throws Error(kInvalidInput) on malformed JSON or text that is
+// not UTF-8 (the library's reason and the byte offset), a member given twice, nesting deeper than 16, a missing,
+// unknown or mistyped member, runs outside frames × markers, or dimensions above 2^27 samples (so a corrupt file
+// cannot make it allocate gigabytes); the message names the member or element (removed[3], windows[0]). The
+// second form also requires the mask's frames and markers to equal `expected_frames` and `expected_markers` (the
+// trial it will be applied to) before allocating anything.
 KnockoutMask MaskFromJson(const std::string& json);
 KnockoutMask MaskFromJson(const std::string& json, std::size_t expected_frames, std::size_t expected_markers);
 
