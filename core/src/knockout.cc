@@ -244,10 +244,12 @@ KnockoutMask Parse(const std::string& json, const std::size_t* expected_frames, 
   if (!doc.is_object()) Bad("", "the mask must be a JSON object");
   static const char* const kKnown[] = {"format", "version", "frames", "markers", "placement", "length", "count",
                                        "seed", "marker_indices", "labels", "windows", "removed"};
-  for (const auto& [key, value] : doc.items())
+  for (auto it = doc.begin(); it != doc.end(); ++it) {
+    const std::string& key = it.key();
     if (std::find_if(std::begin(kKnown), std::end(kKnown), [&](const char* k) { return key == k; }) ==
         std::end(kKnown))
       Bad("", "unknown member \"" + key + "\"");
+  }
   const Json& format = Required(doc, "format");
   if (format != "gapfill-knockout-mask") Bad("", "\"format\" must be \"gapfill-knockout-mask\"");
   const Json& version = Required(doc, "version");
