@@ -1,7 +1,7 @@
 #include "cli.h"
 
+#include <cctype>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <iterator>
 
