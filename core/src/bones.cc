@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "fill/running_stats.h"
+
 namespace gapfill {
 namespace {
 
@@ -106,8 +108,7 @@ Body FindBody(const Trial& trial, const BoneOptions& options) {
   std::vector<Pair> pairs;
   {
     const std::size_t count = n * (n > 0 ? n - 1 : 0) / 2;
-    std::vector<double> sum(count, 0.0), sum2(count, 0.0);
-    std::vector<std::size_t> seen(count, 0);
+    std::vector<RunningStats> stats(count);
     std::vector<std::size_t> present;
     for (std::size_t f : frames) {
       present.clear();
@@ -118,15 +119,14 @@ Body FindBody(const Trial& trial, const BoneOptions& options) {
           const std::size_t a = present[x], b = present[y];
           const std::size_t k = a * n - a * (a + 1) / 2 + (b - a - 1);
           const double d = Distance(trial, f, a, b);
-          sum[k] += d, sum2[k] += d * d, ++seen[k];
+          stats[k].Add(d);
         }
     }
     const double need = std::max(3.0, options.min_shared * static_cast<double>(frames.size()));
     for (std::size_t a = 0, k = 0; a < n; ++a)
       for (std::size_t b = a + 1; b < n; ++b, ++k) {
-        if (static_cast<double>(seen[k]) < need) continue;
-        const double mean = sum[k] / static_cast<double>(seen[k]);
-        const double sd = std::sqrt(std::max(0.0, sum2[k] / static_cast<double>(seen[k]) - mean * mean));
+        if (stats[k].count() < need) continue;
+        const double mean = stats[k].mean(), sd = stats[k].sd();
         if (!(mean > 0)) continue;
         const double variation = sd / mean;
         if (variation <= options.max_variation) pairs.push_back({a, b, variation, sd, mean, sd + options.length_weight * mean});

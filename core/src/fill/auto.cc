@@ -119,17 +119,16 @@ std::size_t Consensus(const std::vector<Trial>& filled, const std::vector<std::s
                       const std::vector<double>& rank, std::size_t f, std::size_t m, double mm_per_unit) {
   if (offered.empty()) return kNone;
   if (offered.size() == 1) return offered.front();
+  auto apart_mm = [&](std::size_t a, std::size_t b) {
+    return mm_per_unit * (comparators::Position(filled[a], f, m) - comparators::Position(filled[b], f, m)).norm();
+  };
   auto agree = [&](std::size_t a, std::size_t b) {
     const double ea = std::isfinite(rank[a]) ? rank[a] : 0.0, eb = std::isfinite(rank[b]) ? rank[b] : 0.0;
-    const double limit_mm = kAgreement * std::max({ea, eb, kAgreementFloorMm});
-    return mm_per_unit * (comparators::Position(filled[a], f, m) - comparators::Position(filled[b], f, m)).norm() <=
-           limit_mm;
+    return apart_mm(a, b) <= kAgreement * std::max({ea, eb, kAgreementFloorMm});
   };
   if (offered.size() == 2) {
-    const double apart_mm =
-        mm_per_unit *
-        (comparators::Position(filled[offered[0]], f, m) - comparators::Position(filled[offered[1]], f, m)).norm();
-    return apart_mm <= kDisagreementMm || agree(offered[0], offered[1]) ? offered.front() : kDisagree;
+    const std::size_t a = offered[0], b = offered[1];
+    return apart_mm(a, b) <= kDisagreementMm || agree(a, b) ? a : kDisagree;
   }
   std::vector<std::uint8_t> agrees(offered.size(), 0);
   bool any = false;
@@ -506,22 +505,20 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
                                     ", the only candidates that filled it, disagree by more than their expected "
                                     "errors allow"});
       }
-      for (std::size_t c : order[i]) {
-        if (c != pick) continue;
-        comparators::WriteFilled(trial, f, g.marker, comparators::Position(filled[c], f, g.marker));
-        if (ctx.chosen[i].empty()) {  // the gap is named after the best-ranked candidate that wrote any of it
-          ctx.chosen[i] = candidates[c].options.method;
-          if (std::isfinite(score[i][c])) ctx.estimated_error_mm[i] = score[i][c];
-        }
-        // Each sample's uncertainty is the RMSE that ranked the candidate that wrote it (docs/algorithm.md,
-        // "Uncertainty"): measured on this gap's copies, else pooled from tested gaps of about its length.
-        if (std::isfinite(rank[i][c])) {
-          if (ctx.sigma_mm[i].empty()) ctx.sigma_mm[i].assign(g.length(), std::numeric_limits<double>::quiet_NaN());
-          ctx.sigma_mm[i][f - g.first] = rank[i][c];
-        }
-        ++written;
-        break;
+      if (pick == kNone || pick == kDisagree) continue;
+      const std::size_t c = pick;
+      comparators::WriteFilled(trial, f, g.marker, comparators::Position(filled[c], f, g.marker));
+      if (ctx.chosen[i].empty()) {  // the gap is named after the best-ranked candidate that wrote any of it
+        ctx.chosen[i] = candidates[c].options.method;
+        if (std::isfinite(score[i][c])) ctx.estimated_error_mm[i] = score[i][c];
       }
+      // Each sample's uncertainty is the RMSE that ranked the candidate that wrote it (docs/algorithm.md,
+      // "Uncertainty"): measured on this gap's copies, else pooled from tested gaps of about its length.
+      if (std::isfinite(rank[i][c])) {
+        if (ctx.sigma_mm[i].empty()) ctx.sigma_mm[i].assign(g.length(), std::numeric_limits<double>::quiet_NaN());
+        ctx.sigma_mm[i][f - g.first] = rank[i][c];
+      }
+      ++written;
     }
     if (written == 0) {
       std::string why;
