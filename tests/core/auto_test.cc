@@ -54,6 +54,26 @@ TEST(AutoFill, TestsEdgeGapsAsEdgeGaps) {
   EXPECT_LT(testing::MaxErrorMm(truth, r.trial, 2, 0, 39), 0.1);
 }
 
+TEST(AutoFill, WritesALoneCandidatesSampleOnlyWhereSomethingVouchesForIt) {
+  // An edge gap of 0.8 s in a rigid cluster: rigid and pca both fill it exactly, so each corroborates the other.
+  Trial t = testing::RigidClusterTrial(300, 5);
+  const Trial truth = t;
+  testing::RemoveSamples(t, 2, 0, 79);
+  const FillResult both = Fill(t, Auto("rigid,pca"));
+  EXPECT_EQ(both.report.gaps[0].status, GapStatus::kFilled);
+  EXPECT_LT(testing::MaxErrorMm(truth, both.trial, 2, 0, 79), 0.1);
+  // rigid alone: nothing corroborates it and it estimates no error of its own, so only the frames within
+  // partnerless_horizon_s (0.2 s, 20 frames) of the marker's own samples are written.
+  const FillResult alone = Fill(t, Auto("rigid"));
+  const GapReport& g = alone.report.gaps[0];
+  EXPECT_EQ(g.status, GapStatus::kPartlyFilled);
+  EXPECT_EQ(g.filled_samples, 20u);
+  EXPECT_EQ(alone.trial.state_at(60, 2), SampleState::kFilled);
+  EXPECT_EQ(alone.trial.state_at(59, 2), SampleState::kMissing);
+  EXPECT_NE(g.reason.find("frames 0-59: only rigid filled it and nothing corroborates that"), std::string::npos)
+      << g.reason;
+}
+
 TEST(AutoFill, SaysWhyWhenNoCandidateCanFillAGap) {
   Trial t = testing::SmoothCurveBesideStillMarker(200);
   testing::RemoveSamples(t, 0, 190, 199);

@@ -1,11 +1,13 @@
 // Fill()'s guard on hand-made cases whose answer is known: which filled samples KeepPlausible keeps, and why it
 // removes the others (docs/algorithm.md, "What the data support").
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "fill/guarded_fill.h"
 #include "fill/plausibility.h"
 #include "gapfill/fill.h"
 #include "gapfill/trial.h"
@@ -65,14 +67,14 @@ TEST(KeepPlausible, OnePartnerFarOutsideItsRangeCondemnsASampleTheOthersWouldPas
   // anchor the speed rule allows 200 mm. A majority of partners passes it; A alone knows it is wrong.
   Trial out = FilledX(input, truth, 80.0);
   std::vector<LeftCode> codes(input.state.size(), LeftCode::kNone);
-  KeepPlausible(input, FillOptions{}, out, codes);
+  KeepPlausible(input, FillOptions{}, {}, {}, out, codes);
   EXPECT_EQ(out.state_at(500, kX), SampleState::kMissing);
   EXPECT_EQ(codes[out.sample(500, kX)], LeftCode::kPartnerDistance);
 
   // The true position passes every rule.
   Trial exact = FilledX(input, truth, 0.0);
   std::vector<LeftCode> none(input.state.size(), LeftCode::kNone);
-  KeepPlausible(input, FillOptions{}, exact, none);
+  KeepPlausible(input, FillOptions{}, {}, {}, exact, none);
   for (std::size_t f = kGapFirst; f <= kGapLast; ++f) EXPECT_EQ(exact.state_at(f, kX), SampleState::kFilled) << f;
 }
 
@@ -84,7 +86,7 @@ TEST(KeepPlausible, WithNoPartnerMeasuredAFillReachesOnlyPartnerlessHorizonFromT
   Trial out = FilledX(input, truth, 0.0);
   std::vector<LeftCode> codes(input.state.size(), LeftCode::kNone);
   FillOptions options;  // partnerless_horizon_s = 0.2: 20 frames at 100 Hz
-  KeepPlausible(input, options, out, codes);
+  KeepPlausible(input, options, {}, {}, out, codes);
   EXPECT_EQ(out.state_at(kGapFirst + 9, kX), SampleState::kFilled);    // 0.1 s after its last sample
   EXPECT_EQ(out.state_at(kGapFirst + 19, kX), SampleState::kFilled);   // 0.2 s
   EXPECT_EQ(out.state_at(kGapFirst + 29, kX), SampleState::kMissing);  // 0.3 s
@@ -92,6 +94,102 @@ TEST(KeepPlausible, WithNoPartnerMeasuredAFillReachesOnlyPartnerlessHorizonFromT
   EXPECT_EQ(out.state_at(kGapLast - 19, kX), SampleState::kFilled);    // 0.2 s before its next sample
   EXPECT_EQ(out.state_at(kGapLast - 29, kX), SampleState::kMissing);
   EXPECT_NE(LeftCodeText(LeftCode::kNoPartner, options).find("0.2 s away (partnerless_horizon_s)"), std::string::npos);
+}
+
+// `out`'s fill of X moved by dy along y on frames [first, last].
+void Shift(Trial& out, std::size_t first, std::size_t last, double dy) {
+  for (std::size_t f = first; f <= last; ++f) out.at(f, kX)[1] += dy;
+}
+
+TEST(KeepPlausible, AJumpInsideAFillCutsAHoleUntilBothSidesCanBeJoined) {
+  const Trial truth = Body();
+  Trial input = truth;
+  Remove(input, kX, kGapFirst, kGapLast);
+  // X moves 1 mm per frame, so the speed bound is 2 mm per frame and a jump anything beyond 2 × 2 mm + 3 ε. An
+  // 8 mm step up at frame 450 and back at 550 passes every partner (A: 50.6 mm of 50) and both anchors.
+  Trial out = FilledX(input, truth, 0.0);
+  Shift(out, 450, 549, 8.0);
+  std::vector<LeftCode> codes(input.state.size(), LeftCode::kNone);
+  KeepPlausible(input, FillOptions{}, {}, {}, out, codes);
+  for (std::size_t f : {449, 450, 549, 550}) {
+    EXPECT_EQ(out.state_at(f, kX), SampleState::kMissing) << f;
+    EXPECT_EQ(codes[out.sample(f, kX)], LeftCode::kJump) << f;
+  }
+  // Two frames apart, 8 mm is within the bound: the hole is one frame on each side.
+  for (std::size_t f : {448, 451, 500, 548, 551}) EXPECT_EQ(out.state_at(f, kX), SampleState::kFilled) << f;
+}
+
+TEST(KeepPlausible, AJumpInAGapAtTheTrialsStartCutsAHoleToo) {
+  const Trial truth = Body();
+  Trial input = truth;
+  Remove(input, kX, 0, 29);
+  Trial out = input;
+  for (std::size_t f = 0; f <= 29; ++f) {
+    for (int k = 0; k < 3; ++k) out.at(f, kX)[k] = truth.at(f, kX)[k];
+    out.state[out.sample(f, kX)] = SampleState::kFilled;
+  }
+  Shift(out, 0, 14, 8.0);  // the jump between frames 14 and 15
+  std::vector<LeftCode> codes(input.state.size(), LeftCode::kNone);
+  KeepPlausible(input, FillOptions{}, {}, {}, out, codes);
+  for (std::size_t f = 0; f <= 29; ++f) {
+    const bool hole = f == 14 || f == 15;
+    EXPECT_EQ(out.state_at(f, kX), hole ? SampleState::kMissing : SampleState::kFilled) << f;
+    if (hole) EXPECT_EQ(codes[out.sample(f, kX)], LeftCode::kJump) << f;
+  }
+}
+
+// A method standing in for one that estimates its error: it writes the true position of every missing sample
+// with the σ it is given, so that only the σ decides what the guard keeps.
+FillMethod TruthWithSigma(const Trial& truth, double sigma_mm) {
+  return [&truth, sigma_mm](Trial& out, MethodContext& ctx) {
+    for (std::size_t i = 0; i < ctx.gaps.size(); ++i) {
+      const Gap& g = ctx.gaps[i];
+      for (std::size_t f = g.first; f <= g.last; ++f) {
+        const double* q = truth.at(f, g.marker);
+        double* p = out.at(f, g.marker);
+        for (int k = 0; k < 3; ++k) p[k] = q[k];
+        out.state[out.sample(f, g.marker)] = SampleState::kFilled;
+      }
+      ctx.sigma_mm[i].assign(g.length(), sigma_mm);
+    }
+  };
+}
+
+TEST(GuardedFill, LeavesSamplesWhoseOwnSigmaPutsTwoSigmaBeyondTheVolumesMarginWhereTooFewPartnersCheckThem) {
+  const Trial truth = Body();
+  Trial input = truth;
+  for (std::size_t m : {kX, kA, kB, kC, kD}) Remove(input, m, kGapFirst, kGapLast);
+  // Two of X's partners (F, G) are measured in the gap: their distances cannot pin X down. The measured volume:
+  // x from -1000 to 2000, y ±1000, z 0 to 1800 mm; diagonal 3.9 m, margin 390 mm. A σ of 250 mm puts 2σ beyond
+  // it; 150 mm does not; an infinite σ never passes.
+  for (double sigma : {250.0, std::numeric_limits<double>::infinity()}) {
+    const FillResult r = GuardedFill(input, FillOptions{}, {}, nullptr, TruthWithSigma(truth, sigma));
+    const GapReport& x = r.report.gaps[0];
+    ASSERT_EQ(x.gap.marker, kX);
+    EXPECT_EQ(x.filled_samples, 0u) << sigma;
+    EXPECT_EQ(x.status, GapStatus::kNotFilled);
+    EXPECT_NE(x.reason.find("2σ exceeds 10 % of the diagonal"), std::string::npos) << x.reason;
+  }
+  const FillResult kept = GuardedFill(input, FillOptions{}, {}, nullptr, TruthWithSigma(truth, 150.0));
+  EXPECT_EQ(kept.report.gaps[0].filled_samples, kGapLast - kGapFirst + 1);
+
+  // With three partners measured (C back in the gap) their distances check the sample, and σ does not decide.
+  Trial checked = truth;
+  for (std::size_t m : {kX, kA, kB, kD}) Remove(checked, m, kGapFirst, kGapLast);
+  const FillResult pinned = GuardedFill(checked, FillOptions{}, {}, nullptr, TruthWithSigma(truth, 250.0));
+  EXPECT_EQ(pinned.report.gaps[0].filled_samples, kGapLast - kGapFirst + 1);
+}
+
+TEST(GuardedFill, AMarkerSeenOnTooFewFramesIsFilledOnlyWithinTheHorizonHoweverSmallItsSigma) {
+  // Six measured frames: too few to know X's steady partners, as a ghost label seen for a moment. Nothing ties a
+  // fill to the body beyond partnerless_horizon_s (20 frames), whatever the method says of its error.
+  const Trial truth = Body();
+  Trial input = truth;
+  Remove(input, kX, 6, kFrames - 1);
+  const FillResult r = GuardedFill(input, FillOptions{}, {}, nullptr, TruthWithSigma(truth, 5.0));
+  EXPECT_EQ(r.report.samples_filled, 20u);
+  EXPECT_NE(r.report.gaps[0].reason.find("on too few frames to know where it belongs"), std::string::npos)
+      << r.report.gaps[0].reason;
 }
 
 }  // namespace

@@ -31,6 +31,7 @@
 // draws only, so native and WASM builds pick the same positions.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <limits>
 #include <sstream>
@@ -86,7 +87,8 @@ Trial Crop(const Trial& trial, std::size_t first, std::size_t last) {
 // Runs one candidate on `trial` for `gaps` only. Returns false when the caller
 // asked to stop.
 bool RunCandidate(const Candidate& c, Trial& trial, const std::vector<Gap>& gaps, const Trial* calibration,
-                  Progress& progress, std::vector<std::string>* reasons_out = nullptr) {
+                  Progress& progress, std::vector<std::string>* reasons_out = nullptr,
+                  std::vector<std::vector<double>>* sigmas_out = nullptr) {
   std::vector<std::string> reasons(gaps.size()), chosen(gaps.size()), notes;
   std::vector<std::vector<LeftStretch>> stretches(gaps.size());
   std::vector<double> estimates(gaps.size(), std::numeric_limits<double>::quiet_NaN());
@@ -94,51 +96,70 @@ bool RunCandidate(const Candidate& c, Trial& trial, const std::vector<Gap>& gaps
   MethodContext ctx{c.options, calibration, gaps, reasons, stretches, chosen, estimates, sigmas, notes, progress};
   c.method->run(trial, ctx);
   if (reasons_out) *reasons_out = std::move(reasons);
+  if (sigmas_out) *sigmas_out = std::move(sigmas);
   return !progress.cancelled();
 }
 
-// Which of the candidates that filled sample (f, m) writes it (offered: those candidates, best-ranked first).
-// Two estimates agree when they lie within kAgreement times the larger of their expected errors (rank, mm; at
-// least kAgreementFloorMm). The best-ranked writes the sample unless
-//  - three or more filled it, it agrees with none of the others and two of those agree with each other: then the
+// Which of the candidates that filled sample (f, m) writes it (offered: those candidates, best-ranked first;
+// vouched: whether something vouches for a lone candidate's estimate, see below). Two
+// estimates agree when they lie within kAgreement times the larger of their expected errors (rank, mm; at least
+// kAgreementFloorMm) and no more than kDisagreementMm apart. A sample is written only where the data corroborate
+// it:
+//  - one candidate filled it: it writes the sample when something vouches for it (its own σ, or the marker's own
+//    samples within partnerless_horizon_s); otherwise nothing corroborates the estimate and it is left
+//    (kUncorroborated);
+//  - the best-ranked agrees with another: it writes the sample;
+//  - three or more filled it, the best-ranked agrees with none and two others agree with each other: the
 //    best-ranked of those that agree with another writes it (a candidate alone against two that concur has most
 //    likely carried the marker off with the wrong donors, which no distance check can see: a limb turned about
 //    its one measured partner, a pelvis marker mirrored through its neighbours);
-//  - exactly two filled it, they disagree and lie more than kDisagreementMm apart: then neither does (kDisagree).
-//    Which of two is right the data do not say, and the sample is left rather than guessed. The 100 mm: the two
-//    estimates of the samples this catches on the real occlusions lie hundreds of millimetres apart, and leaving
-//    every disagreement instead (no such bound) left 2.6 (middle) to 4.8 (edge) times as many samples of the
-//    paper's knock-outs and raised auto's mean there from 1.89 to 2.19 cm, with no fewer implausible samples on
-//    the real occlusions (docs/results.md).
+//  - no two agree: the best-ranked writes it when another lies within kDisagreementMm of it, and otherwise neither
+//    does (kDisagree). Which is right the data do not say, and the sample is left rather than guessed.
+// The 100 mm: the estimates of the samples this catches on the real occlusions lie hundreds of millimetres apart;
+// leaving every disagreement instead (no such bound) left 2.6 (middle) to 4.8 (edge) times as many samples of the
+// paper's knock-outs and raised auto's mean there from 1.89 to 2.19 cm. Capping agreement at it (a candidate
+// expected to be 60 mm off "agreed" with anything within 240 mm) and leaving what nothing corroborates took auto
+// from 780 to 99 implausible samples on the real occlusions, at 1.9 points of coverage (docs/results.md).
 // Returns kNone when offered is empty.
 constexpr double kAgreement = 4.0;
 constexpr double kAgreementFloorMm = 5.0;
 constexpr double kDisagreementMm = 100.0;
-constexpr std::size_t kNone = static_cast<std::size_t>(-1), kDisagree = static_cast<std::size_t>(-2);
-std::size_t Consensus(const std::vector<Trial>& filled, const std::vector<std::size_t>& offered,
+constexpr std::size_t kNone = static_cast<std::size_t>(-1), kDisagree = static_cast<std::size_t>(-2),
+                      kUncorroborated = static_cast<std::size_t>(-3);
+std::size_t Consensus(const std::vector<Trial>& filled, const std::vector<std::size_t>& offered, bool vouched,
                       const std::vector<double>& rank, std::size_t f, std::size_t m, double mm_per_unit) {
   if (offered.empty()) return kNone;
-  if (offered.size() == 1) return offered.front();
+  if (offered.size() == 1) return vouched ? offered.front() : kUncorroborated;
   auto apart_mm = [&](std::size_t a, std::size_t b) {
     return mm_per_unit * (comparators::Position(filled[a], f, m) - comparators::Position(filled[b], f, m)).norm();
   };
   auto agree = [&](std::size_t a, std::size_t b) {
     const double ea = std::isfinite(rank[a]) ? rank[a] : 0.0, eb = std::isfinite(rank[b]) ? rank[b] : 0.0;
-    return apart_mm(a, b) <= kAgreement * std::max({ea, eb, kAgreementFloorMm});
+    return apart_mm(a, b) <= std::min(kAgreement * std::max({ea, eb, kAgreementFloorMm}), kDisagreementMm);
   };
-  if (offered.size() == 2) {
-    const std::size_t a = offered[0], b = offered[1];
-    return apart_mm(a, b) <= kDisagreementMm || agree(a, b) ? a : kDisagree;
-  }
   std::vector<std::uint8_t> agrees(offered.size(), 0);
   bool any = false;
   for (std::size_t a = 0; a < offered.size(); ++a)
     for (std::size_t b = a + 1; b < offered.size(); ++b)
       if (agree(offered[a], offered[b])) agrees[a] = agrees[b] = 1, any = true;
-  if (!any || agrees[0]) return offered.front();
+  if (any) {
+    for (std::size_t a = 0; a < offered.size(); ++a)
+      if (agrees[a]) return offered[a];
+  }
   for (std::size_t a = 1; a < offered.size(); ++a)
-    if (agrees[a]) return offered[a];
-  return offered.front();
+    if (apart_mm(offered.front(), offered[a]) <= kDisagreementMm) return offered.front();
+  return kDisagree;
+}
+
+// How long a switch between two candidates inside a gap is blended over (step 6 of FillAuto).
+constexpr double kBlendSeconds = 0.2;
+
+// "a", "a and b", "a, b and c".
+std::string ListOf(const std::vector<std::string>& names) {
+  std::string out;
+  for (std::size_t k = 0; k < names.size(); ++k)
+    out += (k == 0 ? "" : k + 1 == names.size() ? " and " : ", ") + names[k];
+  return out;
 }
 
 bool FullyFilled(const Trial& trial, const Gap& g) {
@@ -475,50 +496,130 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
     }
   std::vector<Trial> filled(nc);
   std::vector<std::vector<std::string>> reasons(nc);
+  std::vector<std::vector<std::vector<double>>> sigmas(nc);  // each candidate's σ per gap of `mine`
   for (std::size_t c = 0; c < nc && !mine.empty(); ++c) {
     if (!ctx.progress.Update(0.9 + 0.1 * static_cast<double>(c) / static_cast<double>(nc), "auto: filling")) return;
     filled[c] = input;
     Progress sub = ctx.progress.Sub(0.9 + 0.1 * static_cast<double>(c) / static_cast<double>(nc),
                                     0.9 + 0.1 * static_cast<double>(c + 1) / static_cast<double>(nc));
-    if (!RunCandidate(candidates[c], filled[c], mine, ctx.calibration, sub, &reasons[c])) return;
+    if (!RunCandidate(candidates[c], filled[c], mine, ctx.calibration, sub, &reasons[c], &sigmas[c])) return;
     std::vector<LeftCode> codes(input.state.size(), LeftCode::kNone);
-    KeepPlausible(input, candidates[c].options, filled[c], codes);
+    KeepPlausible(input, candidates[c].options, mine, sigmas[c], filled[c], codes);
   }
   const double mm_per_unit = MillimetresPerUnit(trial.units);
+  const std::size_t horizon =
+      static_cast<std::size_t>(std::floor(ctx.options.partnerless_horizon_s * trial.rate + 1e-9));
+  const std::size_t blend_side =
+      static_cast<std::size_t>(std::floor(kBlendSeconds / 2.0 * trial.rate + 1e-9));
+  char horizon_text[32];
+  std::snprintf(horizon_text, sizeof horizon_text, "%g", ctx.options.partnerless_horizon_s);
   for (std::size_t j = 0; j < fill_gaps.size(); ++j) {
     const std::size_t i = fill_gaps[j];
     const Gap& g = ctx.gaps[i];
     std::size_t written = 0;
-    std::vector<std::size_t> offered;  // the candidates that filled the sample, best-ranked first
+    std::vector<std::size_t> offered;              // the candidates that filled the sample, best-ranked first
+    std::vector<std::size_t> picks(g.length(), kNone);  // the candidate that writes each frame of the gap
     for (std::size_t f = g.first; f <= g.last; ++f) {
       offered.clear();
       for (std::size_t c : order[i])
         if (filled[c].state_at(f, g.marker) == SampleState::kFilled) offered.push_back(c);
-      const std::size_t pick = Consensus(filled, offered, rank[i], f, g.marker, mm_per_unit);
-      if (pick == kDisagree) {
+      // Something vouches for a lone candidate's sample: its own σ, or the marker's own samples within
+      // partnerless_horizon_s (as the guard's rule 4 lets them tie a sample with no partner measured).
+      bool vouched = false;
+      if (offered.size() == 1) {
+        const std::vector<double>& own = sigmas[offered.front()][j];
+        const std::size_t near = std::min(g.first > 0 ? f - g.first + 1 : trial.frames,
+                                          g.last + 1 < trial.frames ? g.last + 1 - f : trial.frames);
+        vouched = (own.size() == g.length() && std::isfinite(own[f - g.first])) || near <= horizon;
+      }
+      const std::size_t pick = Consensus(filled, offered, vouched, rank[i], f, g.marker, mm_per_unit);
+      if (pick == kDisagree || pick == kUncorroborated) {
+        std::vector<std::string> names;
+        for (std::size_t c : offered) names.push_back(candidates[c].options.method);
+        std::string reason =
+            pick == kUncorroborated
+                ? "only " + names.front() +
+                      " filled it and nothing corroborates that: no other candidate reached it, " + names.front() +
+                      " estimates no error of its own, and the marker's own samples are more than " + horizon_text +
+                      " s away (partnerless_horizon_s)"
+                : ListOf(names) + ", the only candidates that filled it, disagree by more than their expected " +
+                      "errors allow";
         std::vector<LeftStretch>& left = ctx.stretches[i];
-        if (!left.empty() && left.back().last + 1 == f)
+        if (!left.empty() && left.back().last + 1 == f && left.back().reason == reason)
           left.back().last = f;
         else
-          left.push_back({f, f, candidates[offered[0]].options.method + " and " +
-                                    candidates[offered[1]].options.method +
-                                    ", the only candidates that filled it, disagree by more than their expected "
-                                    "errors allow"});
+          left.push_back({f, f, std::move(reason)});
       }
-      if (pick == kNone || pick == kDisagree) continue;
-      const std::size_t c = pick;
-      comparators::WriteFilled(trial, f, g.marker, comparators::Position(filled[c], f, g.marker));
+      if (pick == kNone || pick == kDisagree || pick == kUncorroborated) continue;
+      picks[f - g.first] = pick;
       if (ctx.chosen[i].empty()) {  // the gap is named after the best-ranked candidate that wrote any of it
-        ctx.chosen[i] = candidates[c].options.method;
-        if (std::isfinite(score[i][c])) ctx.estimated_error_mm[i] = score[i][c];
-      }
-      // Each sample's uncertainty is the RMSE that ranked the candidate that wrote it (docs/algorithm.md,
-      // "Uncertainty"): measured on this gap's copies, else pooled from tested gaps of about its length.
-      if (std::isfinite(rank[i][c])) {
-        if (ctx.sigma_mm[i].empty()) ctx.sigma_mm[i].assign(g.length(), std::numeric_limits<double>::quiet_NaN());
-        ctx.sigma_mm[i][f - g.first] = rank[i][c];
+        ctx.chosen[i] = candidates[pick].options.method;
+        if (std::isfinite(score[i][pick])) ctx.estimated_error_mm[i] = score[i][pick];
       }
       ++written;
+    }
+    // 6. Where the pick changes between consecutive frames (candidate a up to frame k − 1, b from k), the two are
+    //    cross-faded over the frames around k where both filled the sample, at most kBlendSeconds / 2 on each
+    //    side and half of each pick's run (so that the blends of neighbouring switches never overlap): the
+    //    candidates may lie up to 100 mm apart, and a step would put a spike in every velocity computed from the
+    //    fill. p = (1 − α)·a + α·b, α rising linearly from a's side to b's; where no frame has both, the step is
+    //    spread over the same reach. Each sample's σ is the RMSE that ranked the candidate that wrote it
+    //    (docs/algorithm.md, "Uncertainty"), the larger of the two in a blend.
+    const std::size_t len = g.length();
+    std::vector<Eigen::Vector3d> at(len);
+    std::vector<double> sigma(len, std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t k = 0; k < len; ++k)
+      if (picks[k] != kNone) {
+        at[k] = comparators::Position(filled[picks[k]], g.first + k, g.marker);
+        sigma[k] = rank[i][picks[k]];
+      }
+    auto run_length = [&](std::size_t k, int step) {  // frames of picks[k]'s run from k in direction step
+      std::size_t n = 0;
+      for (std::size_t x = k; x < len && picks[x] == picks[k]; x = step < 0 ? x - 1 : x + 1) {
+        ++n;
+        if (x == 0 && step < 0) break;
+      }
+      return n;
+    };
+    for (std::size_t k = 1; k < len; ++k) {
+      const std::size_t a = picks[k - 1], b = picks[k];
+      if (a == kNone || b == kNone || a == b) continue;
+      const std::size_t reach_a = std::min(blend_side, run_length(k - 1, -1) / 2);
+      const std::size_t reach_b = std::min(blend_side, run_length(k, +1) / 2);
+      auto both = [&](std::size_t x) {
+        return filled[a].state_at(g.first + x, g.marker) == SampleState::kFilled &&
+               filled[b].state_at(g.first + x, g.marker) == SampleState::kFilled;
+      };
+      std::size_t lo = k, hi = k;  // the blend: frames [lo, hi) of the gap
+      while (k - lo < reach_a && both(lo - 1)) --lo;
+      while (hi - k < reach_b && both(hi)) ++hi;
+      for (std::size_t x = lo; x < hi; ++x) {
+        const double alpha = static_cast<double>(x - lo + 1) / static_cast<double>(hi - lo + 1);
+        at[x] = (1.0 - alpha) * comparators::Position(filled[a], g.first + x, g.marker) +
+                alpha * comparators::Position(filled[b], g.first + x, g.marker);
+        sigma[x] = std::max(rank[i][a], rank[i][b]);
+      }
+      if (hi > lo || reach_a + reach_b == 0) continue;
+      // No frame where both filled (a stops where b starts): the step d between them is spread instead, each
+      // side moved towards the other by its share of d, fading to nothing at the end of its reach.
+      const Eigen::Vector3d d = at[k] - at[k - 1];
+      const double share_a = static_cast<double>(reach_a) / static_cast<double>(reach_a + reach_b);
+      for (std::size_t j = 1; j <= reach_a; ++j) {
+        at[k - j] += d * (share_a * static_cast<double>(reach_a - j + 1) / static_cast<double>(reach_a + 1));
+        sigma[k - j] = std::max(rank[i][a], rank[i][b]);
+      }
+      for (std::size_t j = 0; j < reach_b; ++j) {
+        at[k + j] -= d * ((1.0 - share_a) * static_cast<double>(reach_b - j) / static_cast<double>(reach_b + 1));
+        sigma[k + j] = std::max(rank[i][a], rank[i][b]);
+      }
+    }
+    for (std::size_t k = 0; k < len; ++k) {
+      if (picks[k] == kNone) continue;
+      comparators::WriteFilled(trial, g.first + k, g.marker, at[k]);
+      if (std::isfinite(sigma[k])) {
+        if (ctx.sigma_mm[i].empty()) ctx.sigma_mm[i].assign(len, std::numeric_limits<double>::quiet_NaN());
+        ctx.sigma_mm[i][k] = sigma[k];
+      }
     }
     if (written == 0) {
       std::string why;

@@ -114,7 +114,7 @@ FillResult GuardedFill(const Trial& input, const FillOptions& options, const Pro
     if (out.state[s] == SampleState::kMeasured) out.state[s] = SampleState::kFilled;
     if (out.state[s] == SampleState::kMissing) p[0] = p[1] = p[2] = 0.0;
   }
-  KeepPlausible(input, options, out, codes);  // non-finite estimates included
+  KeepPlausible(input, options, gaps, sigmas, out, codes);  // non-finite estimates included
   std::vector<std::string> long_gap(gaps.size());
   if (options.max_gap_frames > 0) {
     for (std::size_t i = 0; i < gaps.size(); ++i) {

@@ -16,8 +16,17 @@ namespace {
 // (evenly spread over the trial, so that a very long trial costs no more than this).
 constexpr std::size_t kPartners = 6;
 constexpr std::size_t kStatisticsFrames = 4000;
-// The measured volume's margin, as a share of its diagonal.
+// The measured volume's margin, as a share of its diagonal. A sample whose own σ puts 2σ beyond it (σ above half
+// the margin) may be as far off as a sample outside the volume, by the method's own account; where too few
+// partners are measured to check it (kPinningPartners), that account decides.
 constexpr double kVolumeMargin = 0.1;
+constexpr double kSigmaShare = kVolumeMargin / 2.0;
+// A fill jumps where two consecutive samples lie farther apart than this many times the speed rule's bound per
+// frame: a step no measured movement of the trial comes near, where a solver's frame-to-frame jitter does not
+// reach (docs/algorithm.md, "What the data support", rule 7: what 1 would cost).
+constexpr double kJumpFactor = 2.0;
+// Partners measured in a sample's frame that pin it down, up to a mirror image; with fewer the σ rule applies.
+constexpr std::size_t kPinningPartners = 3;
 // A partner's distance range is widened by the larger of kSpreadTolerance of its standard deviations and
 // kRelativeTolerance of its mean (docs/algorithm.md, "What the data support": how these were chosen).
 constexpr double kSpreadTolerance = 4.0;
@@ -111,6 +120,10 @@ std::string LeftCodeText(LeftCode code, const FillOptions& o) {
     case LeftCode::kOutsideVolume:
       return "implausible estimate: outside the volume of the trial's measured samples by more than 10 % of its "
              "diagonal";
+    case LeftCode::kSigma:
+      return "fewer than three of the marker's steadiest partners are measured there to check the estimate, and the "
+             "method's own error estimate is too large: 2σ exceeds 10 % of the diagonal of the trial's measured "
+             "volume, as far off as a sample outside it";
     case LeftCode::kPartnerDistance:
       return "implausible estimate: its distances to the marker's steadiest partners leave the range the trial "
              "measured";
@@ -128,12 +141,19 @@ std::string LeftCodeText(LeftCode code, const FillOptions& o) {
       std::snprintf(buf, sizeof buf, "%g", o.plausibility_speed_factor);
       return std::string("implausible estimate: it moves faster than ") + buf +
              " times the marker's fastest measured speed (plausibility_speed_factor)";
+    case LeftCode::kJump:
+      std::snprintf(buf, sizeof buf, "%g", 2.0 * o.plausibility_speed_factor);
+      return std::string("implausible estimate: the fill jumps between two frames farther than the marker could "
+                         "travel at ") +
+             buf + " times its fastest measured speed (twice plausibility_speed_factor), so these frames around "
+                   "the jump are left";
     case LeftCode::kMaxGapFrames: return "";  // Fill() words it with the gap's length
   }
   return "";
 }
 
-void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, std::vector<LeftCode>& codes) {
+void KeepPlausible(const Trial& input, const FillOptions& options, const std::vector<Gap>& gaps,
+                   const std::vector<std::vector<double>>& sigma_mm, Trial& out, std::vector<LeftCode>& codes) {
   const std::size_t frames = input.frames, n = input.markers();
   // Nothing non-finite is ever written, whatever else holds.
   for (std::size_t s = 0; s < out.state.size(); ++s) {
@@ -164,6 +184,7 @@ void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, s
     }
   if (!std::isfinite(lo[0])) return;  // nothing measured: no method fills anything
   const double margin = kVolumeMargin * (hi - lo).norm();
+  const double sigma_limit_mm = kSigmaShare * (hi - lo).norm() * MillimetresPerUnit(input.units);
   // A marker's own fastest step can miss the fastest moments of the trial when its gaps cover them, so the bound
   // is at least the median over the markers of their fastest steps.
   std::vector<double> steps;
@@ -191,7 +212,7 @@ void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, s
     dropouts.emplace_back(a, b);
     a = b + 1;
   }
-  // Whatever a method wrote in them goes (a brief drop-out is interpolated in 3).
+  // Whatever a method wrote in them goes (a brief drop-out is interpolated in 4).
   const std::size_t brief = static_cast<std::size_t>(std::floor(options.dropout_interpolation_s * input.rate + 1e-9));
   for (const auto& [a, b] : dropouts) {
     const LeftCode code = a == 0 || b + 1 == frames ? LeftCode::kDropoutAtEnd
@@ -200,6 +221,18 @@ void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, s
     for (std::size_t f = a; f <= b; ++f)
       for (std::size_t m = 0; m < n; ++m) Remove(out, f, m, code, codes);
   }
+
+  // The method's σ of each gap, found by (marker, first frame): `gaps` may be any subset of the input's gaps.
+  std::vector<std::pair<std::pair<std::size_t, std::size_t>, const std::vector<double>*>> sigma_of;
+  for (std::size_t i = 0; i < gaps.size() && i < sigma_mm.size(); ++i)
+    if (sigma_mm[i].size() == gaps[i].length()) sigma_of.push_back({{gaps[i].marker, gaps[i].first}, &sigma_mm[i]});
+  std::sort(sigma_of.begin(), sigma_of.end());
+  auto sigmas_of = [&](const Gap& g) -> const std::vector<double>* {
+    const std::pair<std::size_t, std::size_t> key{g.marker, g.first};
+    const auto it = std::lower_bound(sigma_of.begin(), sigma_of.end(), key,
+                                     [](const auto& e, const auto& k) { return e.first < k; });
+    return it != sigma_of.end() && it->first == key ? it->second : nullptr;
+  };
 
   const std::size_t alone = static_cast<std::size_t>(std::floor(options.partnerless_horizon_s * input.rate + 1e-9));
   std::vector<std::vector<Partner>> partners_of(n);
@@ -217,6 +250,7 @@ void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, s
       has_partners[m] = 1;
     }
     const std::vector<Partner>& partners = partners_of[m];
+    const std::vector<double>* sigmas = sigmas_of(g);
     for (std::size_t f = g.first; f <= g.last; ++f) {
       if (out.state_at(f, m) != SampleState::kFilled) continue;
       const Eigen::Vector3d p = At(out, f, m);
@@ -237,6 +271,13 @@ void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, s
       // Frames to the nearest measured sample of the marker around the gap.
       const std::size_t own =
           std::min(g.first > 0 ? f - g.first + 1 : frames, g.last + 1 < frames ? g.last + 1 - f : frames);
+      // Fewer than kPinningPartners measured leave a sphere or a circle of positions that passes their distances;
+      // there the method's own σ must vouch for the sample. NaN (no estimate) passes; an infinite σ does not.
+      const double sigma = sigmas ? (*sigmas)[f - g.first] : std::numeric_limits<double>::quiet_NaN();
+      if (checked < kPinningPartners && sigma > sigma_limit_mm) {
+        Remove(out, f, m, LeftCode::kSigma, codes);
+        continue;
+      }
       if (checked == 0 && own > alone)
         Remove(out, f, m, partners.empty() ? LeftCode::kNoPartnerKnown : LeftCode::kNoPartner, codes);
       else if (checked > 0 && (gross || 2 * outside > checked)) Remove(out, f, m, LeftCode::kPartnerDistance, codes);
@@ -259,9 +300,35 @@ void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, s
           (after && (p - p_after).norm() > step * static_cast<double>(g.last + 1 - f) + slack);
       if (too_fast) Remove(out, f, m, LeftCode::kSpeed, codes);
     }
+
+    // 3. Continuity: no two consecutive samples of the fill lie farther apart than kJumpFactor times that bound.
+    // Whatever jumps, one side of the jump is wrong, and which one the data do not say: a hole is cut around the
+    // jump, a frame on each side at a time, until what is kept on either side could be joined at the bound (or
+    // the hole reaches the gap's end on one side).
+    auto kept = [&](std::ptrdiff_t f) {
+      return out.state_at(static_cast<std::size_t>(f), m) != SampleState::kMissing;
+    };
+    auto joinable = [&](std::ptrdiff_t a, std::ptrdiff_t b) {  // a < b, both kept
+      return (At(out, static_cast<std::size_t>(b), m) - At(out, static_cast<std::size_t>(a), m)).norm() <=
+             kJumpFactor * step * static_cast<double>(b - a) + slack;
+    };
+    const std::ptrdiff_t first = static_cast<std::ptrdiff_t>(g.first), last = static_cast<std::ptrdiff_t>(g.last);
+    for (std::ptrdiff_t f = first + 1; f <= last; ++f) {
+      if (out.state_at(static_cast<std::size_t>(f - 1), m) != SampleState::kFilled ||
+          out.state_at(static_cast<std::size_t>(f), m) != SampleState::kFilled || joinable(f - 1, f))
+        continue;
+      std::ptrdiff_t lo = f - 1, hi = f;  // the samples either side of the hole
+      while (lo >= first && hi <= last && !joinable(lo, hi)) {
+        Remove(out, static_cast<std::size_t>(lo), m, LeftCode::kJump, codes);
+        Remove(out, static_cast<std::size_t>(hi), m, LeftCode::kJump, codes);
+        do --lo; while (lo >= first && !kept(lo));
+        do ++hi; while (hi <= last && !kept(hi));
+      }
+      f = hi;
+    }
   }
 
-  // 3. Whole-body drop-outs: brief ones with the marker's own samples on both sides are interpolated; the rest of
+  // 4. Whole-body drop-outs: brief ones with the marker's own samples on both sides are interpolated; the rest of
   // each drop-out stays missing.
   for (const auto& [a, b] : dropouts) {
     const bool inside = a > 0 && b + 1 < frames && b - a + 1 <= brief;

@@ -5,6 +5,10 @@
 //    dropout_interpolation_s with the marker's own samples on both sides; there it is replaced by the cubic
 //    Hermite interpolation between them (never an extrapolation);
 //  - it lies inside the box of every measured sample of the trial, widened by 10 % of the box's diagonal;
+//  - where fewer than three of the marker's steadiest partners are measured in its frame (a sphere or a circle
+//    of positions then passes their distances) and the method estimated its error (σ, GapReport::sigma_mm),
+//    2σ stays within that same 10 % of the diagonal: a sample whose method says it may be that far off, with
+//    nothing measured to check it, is left, not written;
 //  - one of the marker's steadiest partners is measured in its frame, or it is at most partnerless_horizon_s
 //    from the marker's own measured samples (nothing else then ties it to the body);
 //  - its distances to the marker's steadiest partners that are measured in its frame stay within the range the
@@ -12,7 +16,9 @@
 //    partners say so, or when one of them is outside by more than three tolerances;
 //  - it is no farther from the marker's measured sample just before the gap (and just after it) than the marker
 //    could travel in the frames between at plausibility_speed_factor × its fastest measured speed, plus a slack
-//    for the step onto the gap.
+//    for the step onto the gap;
+//  - no two consecutive samples of the fill lie farther apart than twice that bound: a hole is cut around a jump
+//    until the two sides could be joined at the bound.
 // The rest stays missing, each sample with its reason.
 #pragma once
 
@@ -34,10 +40,12 @@ enum class LeftCode : std::uint8_t {
   kDropoutLong,      // a frame of a whole-body drop-out longer than dropout_interpolation_s
   kDropoutOneSided,  // a frame of a brief drop-out, but the marker has no sample on one side of it
   kOutsideVolume,
+  kSigma,            // too few partners to check it, and the method's own σ puts 2σ beyond the volume's margin
   kPartnerDistance,
   kNoPartner,        // none of the steadiest partners is measured there, beyond the extrapolation horizon
   kNoPartnerKnown,   // the marker has no partner (too few frames measured with any other), beyond the horizon
   kSpeed,
+  kJump,             // two consecutive samples of the fill farther apart than the speed bound allows
   kMaxGapFrames,
 };
 
@@ -45,8 +53,11 @@ enum class LeftCode : std::uint8_t {
 std::string LeftCodeText(LeftCode code, const FillOptions& options);
 
 // Applies the rules above to `out` (the method's result, its missing samples' states kFilled or kMissing and its
-// measured samples those of `input`). `codes` (frames × markers) receives the code of every sample the guard
+// measured samples those of `input`). `sigma_mm[i]` is the method's σ for the samples of `gaps[i]`
+// (MethodContext::sigma_mm: empty, or one value in mm per frame of the gap, NaN where it estimated none); both are
+// empty when the method estimates no σ. `codes` (frames × markers) receives the code of every sample the guard
 // removed; samples it keeps or writes are left as they are.
-void KeepPlausible(const Trial& input, const FillOptions& options, Trial& out, std::vector<LeftCode>& codes);
+void KeepPlausible(const Trial& input, const FillOptions& options, const std::vector<Gap>& gaps,
+                   const std::vector<std::vector<double>>& sigma_mm, Trial& out, std::vector<LeftCode>& codes);
 
 }  // namespace gapfill
