@@ -34,6 +34,14 @@ void ExpectUnsupported(const std::vector<std::uint8_t>& bytes, const std::string
   ExpectError([&] { ReadTrial(bytes); }, ErrorKind::kUnsupported, message);
 }
 
+TEST(TextErrors, AQuotedCellIsCutBetweenCharactersNotInsideOne) {
+  // 39 letters, then "é" (two bytes in UTF-8) as the 40th character: cut at 40 bytes, the message would end in
+  // half of it, which Error's UTF-8 repair turns into another letter ("Ã").
+  const std::string cell = std::string(39, 'a') + "\xC3\xA9" + "tre";
+  ExpectInvalid(Bytes("# units=" + cell + "\nFrame,A_X,A_Y,A_Z\n"),
+                "line 1, column 9: the units '" + std::string(39, 'a') + "\xC3\xA9...' are not mm, cm or m");
+}
+
 TEST(TextErrors, TrcRowWithTooFewCellsNamesTheLine) {
   ExpectInvalid(Tsv(kTrcHeader + "1~0~1~2~3\n2~0.01~1~2\n3~0.02~1~2~3\n"),
                 "line 8: the row has 4 cells; Frame#, Time and 3 per marker for 1 marker need 5");

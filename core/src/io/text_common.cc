@@ -126,8 +126,16 @@ bool IsBlank(const Cells& cells) {
 }
 
 std::string Quote(std::string_view s) {
+  // The first 40 characters: a UTF-8 continuation byte (10xxxxxx) stays with the character it continues, so that
+  // the cut never falls inside one.
+  constexpr std::size_t kShown = 40;
+  std::size_t end = 0, characters = 0;
+  while (end < s.size() && (characters < kShown || (static_cast<unsigned char>(s[end]) & 0xC0) == 0x80)) {
+    if ((static_cast<unsigned char>(s[end]) & 0xC0) != 0x80) ++characters;
+    ++end;
+  }
   std::string out;
-  for (char c : s.substr(0, 40)) {
+  for (char c : s.substr(0, end)) {
     const auto u = static_cast<unsigned char>(c);
     if (u < 0x20 || u == 0x7F) {
       char buf[8];
@@ -137,7 +145,7 @@ std::string Quote(std::string_view s) {
       out.push_back(c);
     }
   }
-  if (s.size() > 40) out += "...";
+  if (end < s.size()) out += "...";
   return "'" + out + "'";
 }
 
