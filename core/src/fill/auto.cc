@@ -563,15 +563,19 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
     //    side and half of each pick's run (so that the blends of neighbouring switches never overlap): the
     //    candidates may lie up to 100 mm apart, and a step would put a spike in every velocity computed from the
     //    fill. p = (1 − α)·a + α·b, α rising linearly from a's side to b's; where no frame has both, the step is
-    //    spread over the same reach. Each sample's σ is the RMSE that ranked the candidate that wrote it
-    //    (docs/algorithm.md, "Uncertainty"), the larger of the two in a blend.
+    //    spread over the same reach. Each sample's σ is the candidate's own σ for it where the candidate has one,
+    //    else the RMSE that ranked it (docs/algorithm.md, "Uncertainty"); the larger of the two in a blend.
     const std::size_t len = g.length();
+    auto own_sigma = [&](std::size_t c, std::size_t k) {  // the candidate's own σ there, else its ranked RMSE
+      const std::vector<double>& own = sigmas[c][j];
+      return own.size() == len && std::isfinite(own[k]) ? own[k] : rank[i][c];
+    };
     std::vector<Eigen::Vector3d> at(len);
     std::vector<double> sigma(len, std::numeric_limits<double>::quiet_NaN());
     for (std::size_t k = 0; k < len; ++k)
       if (picks[k] != kNone) {
         at[k] = comparators::Position(filled[picks[k]], g.first + k, g.marker);
-        sigma[k] = rank[i][picks[k]];
+        sigma[k] = own_sigma(picks[k], k);
       }
     auto run_length = [&](std::size_t k, int step) {  // frames of picks[k]'s run from k in direction step
       std::size_t n = 0;
@@ -597,7 +601,7 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
         const double alpha = static_cast<double>(x - lo + 1) / static_cast<double>(hi - lo + 1);
         at[x] = (1.0 - alpha) * comparators::Position(filled[a], g.first + x, g.marker) +
                 alpha * comparators::Position(filled[b], g.first + x, g.marker);
-        sigma[x] = std::max(rank[i][a], rank[i][b]);
+        sigma[x] = std::max(own_sigma(a, x), own_sigma(b, x));
       }
       if (hi > lo || reach_a + reach_b == 0) continue;
       // No frame where both filled (a stops where b starts): the step d between them is spread instead, each
@@ -606,11 +610,11 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
       const double share_a = static_cast<double>(reach_a) / static_cast<double>(reach_a + reach_b);
       for (std::size_t j = 1; j <= reach_a; ++j) {
         at[k - j] += d * (share_a * static_cast<double>(reach_a - j + 1) / static_cast<double>(reach_a + 1));
-        sigma[k - j] = std::max(rank[i][a], rank[i][b]);
+        sigma[k - j] = std::max(own_sigma(a, k - j), rank[i][b]);
       }
       for (std::size_t j = 0; j < reach_b; ++j) {
         at[k + j] -= d * ((1.0 - share_a) * static_cast<double>(reach_b - j) / static_cast<double>(reach_b + 1));
-        sigma[k + j] = std::max(rank[i][a], rank[i][b]);
+        sigma[k + j] = std::max(rank[i][a], own_sigma(b, k + j));
       }
     }
     for (std::size_t k = 0; k < len; ++k) {
