@@ -45,7 +45,7 @@ enum class LeftCode : std::uint8_t {
   kNoPartner,        // none of the steadiest partners is measured there, beyond the extrapolation horizon
   kNoPartnerKnown,   // the marker has no partner (too few frames measured with any other), beyond the horizon
   kSpeed,
-  kJump,             // two consecutive samples of the fill farther apart than the speed bound allows
+  kJump,             // two consecutive samples of the fill farther apart than twice the speed bound allows
   kMaxGapFrames,
 };
 
