@@ -507,31 +507,32 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
     KeepPlausible(input, candidates[c].options, mine, sigmas[c], filled[c], codes);
   }
   const double mm_per_unit = MillimetresPerUnit(trial.units);
-  const std::size_t horizon =
-      static_cast<std::size_t>(std::floor(ctx.options.partnerless_horizon_s * trial.rate + 1e-9));
-  const std::size_t blend_side =
-      static_cast<std::size_t>(std::floor(kBlendSeconds / 2.0 * trial.rate + 1e-9));
+  const std::size_t horizon = FramesIn(ctx.options.partnerless_horizon_s, trial.rate);
+  const std::size_t blend_side = FramesIn(kBlendSeconds / 2.0, trial.rate);
   char horizon_text[32];
   std::snprintf(horizon_text, sizeof horizon_text, "%g", ctx.options.partnerless_horizon_s);
   for (std::size_t j = 0; j < fill_gaps.size(); ++j) {
     const std::size_t i = fill_gaps[j];
     const Gap& g = ctx.gaps[i];
     std::size_t written = 0;
+    const std::size_t len = g.length();
+    auto own = [&](std::size_t c, std::size_t k) {  // candidate c's own σ at frame g.first + k, NaN where none
+      const std::vector<double>& v = sigmas[c][j];
+      return v.size() == len ? v[k] : std::numeric_limits<double>::quiet_NaN();
+    };
+    auto own_sigma = [&](std::size_t c, std::size_t k) {  // its own σ there, else its ranked RMSE
+      return std::isfinite(own(c, k)) ? own(c, k) : rank[i][c];
+    };
     std::vector<std::size_t> offered;              // the candidates that filled the sample, best-ranked first
-    std::vector<std::size_t> picks(g.length(), kNone);  // the candidate that writes each frame of the gap
+    std::vector<std::size_t> picks(len, kNone);    // the candidate that writes each frame of the gap
     for (std::size_t f = g.first; f <= g.last; ++f) {
       offered.clear();
       for (std::size_t c : order[i])
         if (filled[c].state_at(f, g.marker) == SampleState::kFilled) offered.push_back(c);
       // Something vouches for a lone candidate's sample: its own σ, or the marker's own samples within
       // partnerless_horizon_s (as the guard's rule 4 lets them tie a sample with no partner measured).
-      bool vouched = false;
-      if (offered.size() == 1) {
-        const std::vector<double>& own = sigmas[offered.front()][j];
-        const std::size_t near = std::min(g.first > 0 ? f - g.first + 1 : trial.frames,
-                                          g.last + 1 < trial.frames ? g.last + 1 - f : trial.frames);
-        vouched = (own.size() == g.length() && std::isfinite(own[f - g.first])) || near <= horizon;
-      }
+      const bool vouched = offered.size() == 1 && (std::isfinite(own(offered.front(), f - g.first)) ||
+                                                   FramesToOwnSamples(g, f, trial.frames) <= horizon);
       const std::size_t pick = Consensus(filled, offered, vouched, rank[i], f, g.marker, mm_per_unit);
       if (pick == kDisagree || pick == kUncorroborated) {
         std::vector<std::string> names;
@@ -565,11 +566,6 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
     //    fill. p = (1 − α)·a + α·b, α rising linearly from a's side to b's; where no frame has both, the step is
     //    spread over the same reach. Each sample's σ is the candidate's own σ for it where the candidate has one,
     //    else the RMSE that ranked it (docs/algorithm.md, "Uncertainty"); the larger of the two in a blend.
-    const std::size_t len = g.length();
-    auto own_sigma = [&](std::size_t c, std::size_t k) {  // the candidate's own σ there, else its ranked RMSE
-      const std::vector<double>& own = sigmas[c][j];
-      return own.size() == len && std::isfinite(own[k]) ? own[k] : rank[i][c];
-    };
     std::vector<Eigen::Vector3d> at(len);
     std::vector<double> sigma(len, std::numeric_limits<double>::quiet_NaN());
     for (std::size_t k = 0; k < len; ++k)

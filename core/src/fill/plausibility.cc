@@ -101,6 +101,14 @@ Eigen::Vector3d Hermite(const Eigen::Vector3d& p0, const Eigen::Vector3d& m0, co
 
 }  // namespace
 
+std::size_t FramesIn(double seconds, double rate) {
+  return static_cast<std::size_t>(std::floor(seconds * rate + 1e-9));
+}
+
+std::size_t FramesToOwnSamples(const Gap& g, std::size_t f, std::size_t frames) {
+  return std::min(g.first > 0 ? f - g.first + 1 : frames, g.last + 1 < frames ? g.last + 1 - f : frames);
+}
+
 std::string LeftCodeText(LeftCode code, const FillOptions& o) {
   char buf[64];
   switch (code) {
@@ -213,7 +221,7 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
     a = b + 1;
   }
   // Whatever a method wrote in them goes (a brief drop-out is interpolated in 4).
-  const std::size_t brief = static_cast<std::size_t>(std::floor(options.dropout_interpolation_s * input.rate + 1e-9));
+  const std::size_t brief = FramesIn(options.dropout_interpolation_s, input.rate);
   for (const auto& [a, b] : dropouts) {
     const LeftCode code = a == 0 || b + 1 == frames ? LeftCode::kDropoutAtEnd
                           : b - a + 1 > brief        ? LeftCode::kDropoutLong
@@ -234,7 +242,7 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
     return it != sigma_of.end() && it->first == key ? it->second : nullptr;
   };
 
-  const std::size_t alone = static_cast<std::size_t>(std::floor(options.partnerless_horizon_s * input.rate + 1e-9));
+  const std::size_t alone = FramesIn(options.partnerless_horizon_s, input.rate);
   std::vector<std::vector<Partner>> partners_of(n);
   std::vector<std::uint8_t> has_partners(n, 0);
   for (const Gap& g : FindGaps(input)) {
@@ -268,9 +276,7 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
         const double wide = (kGrossTolerances - 1.0) * q.tol;
         gross = gross || d < q.lo - wide || d > q.hi + wide;
       }
-      // Frames to the nearest measured sample of the marker around the gap.
-      const std::size_t own =
-          std::min(g.first > 0 ? f - g.first + 1 : frames, g.last + 1 < frames ? g.last + 1 - f : frames);
+      const std::size_t own = FramesToOwnSamples(g, f, frames);
       // Fewer than kPinningPartners measured leave a sphere or a circle of positions that passes their distances;
       // there the method's own σ must vouch for the sample. NaN (no estimate) passes; an infinite σ does not.
       const double sigma = sigmas ? (*sigmas)[f - g.first] : std::numeric_limits<double>::quiet_NaN();
@@ -305,10 +311,7 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
     // Whatever jumps, one side of the jump is wrong, and which one the data do not say: a hole is cut around the
     // jump, a frame on each side at a time, until what is kept on either side could be joined at the bound (or
     // the hole reaches the gap's end on one side).
-    auto kept = [&](std::ptrdiff_t f) {
-      return out.state_at(static_cast<std::size_t>(f), m) != SampleState::kMissing;
-    };
-    auto joinable = [&](std::ptrdiff_t a, std::ptrdiff_t b) {  // a < b, both kept
+    auto joinable = [&](std::ptrdiff_t a, std::ptrdiff_t b) {  // a < b, both present (filled or measured)
       return (At(out, static_cast<std::size_t>(b), m) - At(out, static_cast<std::size_t>(a), m)).norm() <=
              kJumpFactor * step * static_cast<double>(b - a) + slack;
     };
@@ -321,8 +324,8 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
       while (lo >= first && hi <= last && !joinable(lo, hi)) {
         Remove(out, static_cast<std::size_t>(lo), m, LeftCode::kJump, codes);
         Remove(out, static_cast<std::size_t>(hi), m, LeftCode::kJump, codes);
-        do --lo; while (lo >= first && !kept(lo));
-        do ++hi; while (hi <= last && !kept(hi));
+        do --lo; while (lo >= first && !Present(out, static_cast<std::size_t>(lo), m));
+        do ++hi; while (hi <= last && !Present(out, static_cast<std::size_t>(hi), m));
       }
       f = hi;
     }

@@ -49,6 +49,14 @@ enum class LeftCode : std::uint8_t {
   kMaxGapFrames,
 };
 
+// The whole frames a span of `seconds` covers at `rate` Hz (a span of exactly k frames counts as k despite
+// rounding): how the horizons and bounds given in seconds become frames.
+std::size_t FramesIn(double seconds, double rate);
+
+// Frames from f to the nearest measured sample of g's marker around the gap (the one before g.first or after
+// g.last); `frames` (the trial's length) where the gap has no such side.
+std::size_t FramesToOwnSamples(const Gap& g, std::size_t f, std::size_t frames);
+
 // The reason text of a code (kMethod has none: the method's reason is used).
 std::string LeftCodeText(LeftCode code, const FillOptions& options);
 

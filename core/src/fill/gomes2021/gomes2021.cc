@@ -9,6 +9,7 @@
 
 #include "auxiliary_markers.h"
 #include "fill/methods.h"
+#include "fill/plausibility.h"
 
 namespace gapfill {
 namespace gomes {
@@ -46,7 +47,7 @@ Plan PlanPasses(const Trial& trial, const FillOptions& o, const std::vector<Gap>
   plan.pass.dt = plan.ukf.dt;
   plan.pass.measurement_error = plan.ukf.measurement_error;
   plan.pass.rigid_principle = o.method == "gomes2021_rigid";  // its fourth principle; all else is gomes2021's
-  plan.pass.horizon_frames = static_cast<std::size_t>(std::floor(o.extrapolation_horizon_s * trial.rate + 1e-9));
+  plan.pass.horizon_frames = FramesIn(o.extrapolation_horizon_s, trial.rate);
   return plan;
 }
 
