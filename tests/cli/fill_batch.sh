@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # gapfill fill IN... -o OUTDIR: a folder with good, corrupt, unwritable-output and already-done files gives the
 # outputs (byte for byte those of one-file fills), manifest rows and exit status it should; a batch killed mid-run
-# and started again completes with no half-written file and no file filled twice. Args: $1 gapfill binary.
+# and started again completes with no half-written file and fills no file again that its journal had finished.
+# Args: $1 gapfill binary.
 set -u
 source "$(dirname "$0")/lib/walker.sh"
 cd "$dir"
@@ -95,12 +96,19 @@ done_before=$(ls run/*.c3d 2>/dev/null | wc -l)
 [ "$done_before" -ge 2 ] && [ "$done_before" -lt 6 ] ||
   fail "the kill came at $done_before of 6 files: the test needs it mid-run"
 for f in run/*.c3d; do cmp -s "$f" "ref-big/$(basename "$f")" || fail "$f is a half-written or wrong file"; done
+# The files the journal says were finished must not be filled again. An output renamed into place just before the
+# kill, whose row the kill prevented, has no record of the options it was made with, so it is filled again (the
+# same bytes, checked below).
 declare -A stamp
-for f in run/*.c3d; do stamp[$f]=$(stat -c %y "$f"); done
+for f in run/*.c3d; do
+  grep -F "{\"file\": \"$(basename "$f")\"," run/gapfill-manifest.jsonl | grep -qvF '"status": "failed"' &&
+    stamp[$f]=$(stat -c %y "$f")
+done
+[ "${#stamp[@]}" -ge 2 ] || fail "the journal held ${#stamp[@]} finished rows at the kill: $(cat run/gapfill-manifest.jsonl)"
 "$gapfill" fill big -o run -j 1 >/dev/null || fail "the resumed batch exited $?"
 for s in 1 2 3 4 5 6; do cmp -s "run/t$s.c3d" "ref-big/t$s.c3d" || fail "t$s.c3d after resuming differs"; done
 for f in "${!stamp[@]}"; do [ "$(stat -c %y "$f")" = "${stamp[$f]}" ] || fail "$f was filled twice"; done
-[ "$(grep -c '"status": "skipped"' run/gapfill-manifest.jsonl)" -eq "$done_before" ] || fail "skipped rows: $(cat run/gapfill-manifest.jsonl)"
+[ "$(grep -c '"status": "skipped"' run/gapfill-manifest.jsonl)" -eq "${#stamp[@]}" ] || fail "skipped rows: $(cat run/gapfill-manifest.jsonl)"
 [ "$(wc -l <run/gapfill-manifest.jsonl)" -eq 6 ] || fail "manifest after resuming: $(cat run/gapfill-manifest.jsonl)"
 [ -z "$(find run -name '*.gapfill-tmp-*')" ] || fail "temporary files left after resuming"
 echo "fill batch: all checks passed ($done_before of 6 done when killed)"

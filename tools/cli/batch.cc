@@ -10,7 +10,9 @@
 // - One bad file never stops the batch: it gets a "failed" row with the reason and the others go on.
 // - The manifest (JSON lines, one row per file, sorted by file; default OUTDIR/gapfill-manifest.jsonl) is a
 //   journal while the batch runs (a row appended as each file ends, so a killed run keeps what it finished) and
-//   is rewritten at the end with one row per file of this run.
+//   is rewritten at the end with one row per file of this run. A row is appended after its output is renamed into
+//   place, so a run killed between the two leaves an output without a row; the next run fills that file again
+//   (nothing records the options it was made with), which costs time but never a wrong skip.
 // - --shard K/N takes every N-th file of the sorted list from the K-th: N runs with K = 0..N−1 (a Slurm array, GNU
 //   parallel) fill each file exactly once, with the same outputs as one run.
 // - Files are started largest first (the manifest stays sorted by file), so that one long trial does not run
