@@ -1,6 +1,9 @@
 // auto: per gap, the candidate with the lowest error on knock-outs of the same shape inside the trial.
 #include <cmath>
 #include <cstring>
+#include <vector>
+
+#include <Eigen/Dense>
 
 #include "comparator_checks.h"
 #include "gapfill/fill.h"
@@ -62,16 +65,58 @@ TEST(AutoFill, WritesALoneCandidatesSampleOnlyWhereSomethingVouchesForIt) {
   const FillResult both = Fill(t, Auto("rigid,pca"));
   EXPECT_EQ(both.report.gaps[0].status, GapStatus::kFilled);
   EXPECT_LT(testing::MaxErrorMm(truth, both.trial, 2, 0, 79), 0.1);
-  // rigid alone: nothing corroborates it and it estimates no error of its own, so only the frames within
+  // pca alone: nothing corroborates it and it estimates no error of its own, so only the frames within
   // partnerless_horizon_s (0.2 s, 20 frames) of the marker's own samples are written.
-  const FillResult alone = Fill(t, Auto("rigid"));
+  const FillResult alone = Fill(t, Auto("pca"));
   const GapReport& g = alone.report.gaps[0];
   EXPECT_EQ(g.status, GapStatus::kPartlyFilled);
   EXPECT_EQ(g.filled_samples, 20u);
   EXPECT_EQ(alone.trial.state_at(60, 2), SampleState::kFilled);
   EXPECT_EQ(alone.trial.state_at(59, 2), SampleState::kMissing);
-  EXPECT_NE(g.reason.find("frames 0-59: only rigid filled it and nothing corroborates that"), std::string::npos)
+  EXPECT_NE(g.reason.find("frames 0-59: only pca filled it and nothing corroborates that"), std::string::npos)
       << g.reason;
+  // rigid alone: its own σ, checked on the cluster's measured frames, is a fraction of a millimetre there.
+  const FillResult vouched = Fill(t, Auto("rigid"));
+  EXPECT_EQ(vouched.report.gaps[0].status, GapStatus::kFilled) << vouched.report.gaps[0].reason;
+  EXPECT_LT(testing::MaxErrorMm(truth, vouched.trial, 2, 0, 79), 0.1);
+}
+
+TEST(AutoFill, ALoneCandidatesOwnSigmaVouchesOnlyWhileTwoSigmaStaysWithinTheVolumesMargin) {
+  // M1 slides 120 mm to and fro against the rest of the cluster, so rigid's σ for the gap at the trial's end
+  // grows with the time from the anchor, past the bound (5 % of the measured volume's diagonal) some way beyond
+  // the horizon.
+  Trial t = testing::RigidClusterTrial(300, 5);
+  const Eigen::Vector3d along = Eigen::Vector3d(1.0, -0.5, 0.3).normalized();
+  for (std::size_t f = 0; f < t.frames; ++f) {
+    const double slide = 120.0 * std::sin(2.0 * M_PI * 0.2 * (static_cast<double>(f) - 219.0) / 100.0);
+    for (int k = 0; k < 3; ++k) t.at(f, 0)[k] += slide * along[k];
+  }
+  testing::RemoveSamples(t, 0, 220, 299);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (std::size_t f = 0; f < t.frames; ++f)
+    for (std::size_t m = 0; m < t.markers(); ++m)
+      if (t.present(f, m)) {
+        lo = lo.cwiseMin(Eigen::Vector3d(t.at(f, m)[0], t.at(f, m)[1], t.at(f, m)[2]));
+        hi = hi.cwiseMax(Eigen::Vector3d(t.at(f, m)[0], t.at(f, m)[1], t.at(f, m)[2]));
+      }
+  const double limit_mm = 0.05 * (hi - lo).norm();
+  FillOptions rigid;
+  rigid.method = "rigid";
+  const std::vector<double> sigma = Fill(t, rigid).report.gaps[0].sigma_mm;  // what rigid says of itself
+  ASSERT_EQ(sigma.size(), 80u);
+  const FillResult r = Fill(t, Auto("rigid"));
+  const GapReport& g = r.report.gaps[0];
+  std::size_t left = 0, vouched = 0;
+  for (std::size_t f = 220; f <= 299; ++f) {
+    const bool near = f < 240;  // within partnerless_horizon_s (0.2 s) of the marker's own samples
+    const bool written = r.trial.state_at(f, 0) == SampleState::kFilled;
+    EXPECT_EQ(written, near || sigma[f - 220] <= limit_mm) << "frame " << f << ", σ " << sigma[f - 220];
+    left += !written;
+    vouched += written && !near;
+  }
+  EXPECT_GT(vouched, 5u);
+  EXPECT_GT(left, 10u);
+  EXPECT_NE(g.reason.find("only rigid filled it and nothing corroborates that"), std::string::npos) << g.reason;
 }
 
 TEST(AutoFill, SaysWhyWhenNoCandidateCanFillAGap) {

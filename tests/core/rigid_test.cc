@@ -1,5 +1,8 @@
 // rigid: Kabsch fit of the steadiest donors from the nearest complete frame on each side (Nexus Rigid Body Fill).
 #include <cmath>
+#include <vector>
+
+#include <Eigen/Dense>
 
 #include "comparator_checks.h"
 #include "gapfill/fill.h"
@@ -86,6 +89,39 @@ TEST(RigidFill, ReportsWhenNoFrameHasTheMarkerAndAllDonors) {
   const FillResult r = Fill(t, Rigid());
   EXPECT_EQ(r.report.gaps[0].status, GapStatus::kNotFilled);
   EXPECT_EQ(r.report.gaps[0].reason, "no frame where the marker and its 3 donors are all present");
+}
+
+// The rigid model checked on the marker's own samples (σ_lag) and on the donors' shape in each gap frame (σ_fit).
+TEST(RigidFill, EstimatesItsErrorFromHowWellTheRigidModelHoldsWhereTheMarkerIsMeasured) {
+  Trial rigid = testing::RigidClusterTrial(300, 5);
+  testing::RemoveSamples(rigid, 0, 220, 299);
+  const FillResult exact = Fill(rigid, Rigid());
+  const std::vector<double>& tiny = exact.report.gaps[0].sigma_mm;
+  ASSERT_EQ(tiny.size(), 80u);
+  for (double s : tiny) EXPECT_LT(s, 0.1);  // a rigid cluster: the model holds to rounding
+
+  // M1 slides 120 mm to and fro against the other four (a marker on another segment than its donors), passing
+  // its place in the cluster at frame 219, the gap's anchor, as fast one way as the other: carried rigidly from
+  // there it drifts off over the 0.8 s gap at the trial's end by what it drifted over the same lags before 219.
+  Trial sliding = testing::RigidClusterTrial(300, 5);
+  const Eigen::Vector3d along = Eigen::Vector3d(1.0, -0.5, 0.3).normalized();
+  for (std::size_t f = 0; f < sliding.frames; ++f) {
+    const double slide = 120.0 * std::sin(2.0 * M_PI * 0.4 * (static_cast<double>(f) - 219.0) / 100.0);
+    for (int k = 0; k < 3; ++k) sliding.at(f, 0)[k] += slide * along[k];
+  }
+  const Trial truth = sliding;
+  testing::RemoveSamples(sliding, 0, 220, 299);
+  const FillResult r = Fill(sliding, Rigid());
+  const std::vector<double>& sigma = r.report.gaps[0].sigma_mm;
+  ASSERT_EQ(sigma.size(), 80u);
+  std::size_t within = 0;
+  for (std::size_t f = 220; f <= 299; ++f) {
+    const double e = testing::MaxErrorMm(truth, r.trial, 0, f, f);
+    within += e <= 2.0 * sigma[f - 220];
+  }
+  EXPECT_GE(within, 76u) << "of 80 samples within 2σ of the truth";
+  EXPECT_GT(sigma.back(), 3.0 * sigma.front()) << "σ grows with the time from the anchor";
+  EXPECT_GT(sigma.back(), 20.0);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
-// gomes2021's per-sample uncertainty (GapReport::sigma_mm, docs/algorithm.md "Uncertainty") judged against the
-// truth: on knocked-out gaps, the share of filled samples whose 3D error is at most 2σ must lie in a stated band.
+// The per-sample uncertainty of gomes2021, gomes2021_rigid and rigid (GapReport::sigma_mm, docs/algorithm.md
+// "Uncertainty" and "rigid") judged against the truth: on knocked-out gaps, the share of filled samples whose 3D
+// error is at most 2σ must lie in a stated band.
 // A σ of zero puts nearly every sample outside 2σ, a σ of infinity every sample inside, and a method that reports
 // no σ has no samples to count: each of those fails.
 #include <algorithm>
@@ -162,7 +163,7 @@ TEST_P(Uncertainty, TwoSigmaCoversMostKnockedOutSamplesOfSharedFullBodyTrials) {
   ExpectInBand(all);
 }
 
-INSTANTIATE_TEST_SUITE_P(Gomes, Uncertainty, ::testing::Values("gomes2021", "gomes2021_rigid"));
+INSTANTIATE_TEST_SUITE_P(Methods, Uncertainty, ::testing::Values("gomes2021", "gomes2021_rigid", "rigid"));
 
 TEST(Uncertainty, SplitFillsReportTheSigmaFillReports) {
   Trial t = Walker();
@@ -195,7 +196,7 @@ TEST(Uncertainty, DISABLED_PaperProtocolCoverage) {
   const auto dir = testing::SharedDataDir();
   if (!dir) GTEST_SKIP() << "SKIPPED: ../shared/data not found (bare clone)";
   const ProtocolOptions grid;
-  for (const std::string method : {"gomes2021", "gomes2021_rigid"}) {
+  for (const std::string method : {"gomes2021", "gomes2021_rigid", "rigid"}) {
     Coverage all;
     for (const char* name : {"cmu_85_02_jumptwist.c3d", "cmu_01_01_playground_jumps.c3d", "hdm05_mm_01-02_03.c3d",
                              "hdm05_dg_06-03_03.c3d"}) {

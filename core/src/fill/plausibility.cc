@@ -84,6 +84,22 @@ std::vector<Partner> SteadiestPartners(const Trial& t, std::size_t i, const std:
 
 bool Present(const Trial& t, std::size_t f, std::size_t m) { return t.state_at(f, m) != SampleState::kMissing; }
 
+// The box of every measured sample of the trial (lo > hi, infinite, when nothing is measured).
+void MeasuredBox(const Trial& t, Eigen::Vector3d& lo, Eigen::Vector3d& hi) {
+  lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  hi = -lo;
+  for (std::size_t f = 0; f < t.frames; ++f)
+    for (std::size_t m = 0; m < t.markers(); ++m)
+      if (Present(t, f, m)) {
+        lo = lo.cwiseMin(At(t, f, m));
+        hi = hi.cwiseMax(At(t, f, m));
+      }
+}
+
+double SigmaLimit(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Trial& t) {
+  return kSigmaShare * (hi - lo).norm() * MillimetresPerUnit(t.units);
+}
+
 void Remove(Trial& out, std::size_t f, std::size_t m, LeftCode code, std::vector<LeftCode>& codes) {
   const std::size_t s = out.sample(f, m);
   out.state[s] = SampleState::kMissing;
@@ -100,6 +116,12 @@ Eigen::Vector3d Hermite(const Eigen::Vector3d& p0, const Eigen::Vector3d& m0, co
 }
 
 }  // namespace
+
+double SigmaLimitMm(const Trial& input) {
+  Eigen::Vector3d lo, hi;
+  MeasuredBox(input, lo, hi);
+  return std::isfinite(lo[0]) ? SigmaLimit(lo, hi, input) : std::numeric_limits<double>::infinity();
+}
 
 std::size_t FramesIn(double seconds, double rate) {
   return static_cast<std::size_t>(std::floor(seconds * rate + 1e-9));
@@ -175,7 +197,8 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
 
   // What the measured samples say: frames with any measured marker, the volume, each marker's fastest speed.
   std::vector<std::uint8_t> any_measured(frames, 0);
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  Eigen::Vector3d lo, hi;
+  MeasuredBox(input, lo, hi);
   std::vector<double> max_step(n, 0.0);  // the largest displacement between consecutive measured samples
   std::vector<std::uint8_t> has_step(n, 0);
   for (std::size_t f = 0; f < frames; ++f)
@@ -183,8 +206,6 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
       if (!Present(input, f, m)) continue;
       any_measured[f] = 1;
       const Eigen::Vector3d p = At(input, f, m);
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
       if (f > 0 && Present(input, f - 1, m)) {
         max_step[m] = std::max(max_step[m], (p - At(input, f - 1, m)).norm());
         has_step[m] = 1;
@@ -192,7 +213,7 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
     }
   if (!std::isfinite(lo[0])) return;  // nothing measured: no method fills anything
   const double margin = kVolumeMargin * (hi - lo).norm();
-  const double sigma_limit_mm = kSigmaShare * (hi - lo).norm() * MillimetresPerUnit(input.units);
+  const double sigma_limit_mm = SigmaLimit(lo, hi, input);
   // A marker's own fastest step can miss the fastest moments of the trial when its gaps cover them, so the bound
   // is at least the median over the markers of their fastest steps.
   std::vector<double> steps;

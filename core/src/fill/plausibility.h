@@ -57,6 +57,10 @@ std::size_t FramesIn(double seconds, double rate);
 // g.last); `frames` (the trial's length) where the gap has no such side.
 std::size_t FramesToOwnSamples(const Gap& g, std::size_t f, std::size_t frames);
 
+// Rule 6's bound: the σ (mm) above which 2σ exceeds the margin of the trial's measured volume (10 % of its
+// diagonal); infinite when nothing is measured.
+double SigmaLimitMm(const Trial& input);
+
 // The reason text of a code (kMethod has none: the method's reason is used).
 std::string LeftCodeText(LeftCode code, const FillOptions& options);
 

@@ -12,6 +12,18 @@
 // Donors: the markers present throughout the gap whose distance to the target has the smallest standard deviation
 // over the trial (the steadiest, i.e. the most rigidly linked). A gap touching the first or last frame is filled
 // from the one anchor that exists: the rigid model needs no second end, only the blend does.
+//
+// Uncertainty (MethodContext::sigma_mm; docs/algorithm.md, "rigid", step 4): the rigid model is checked on the data
+// twice, and σ(f) = √(σ_lag² + σ_fit²), each term blended across the gap like the estimates:
+//  - σ_lag, how far the model drifts over time: the target carried from the anchor x by the donors' motion to the
+//    frames at lag 1, 2, … on the side of x away from the gap, where the target is measured, misses it by some
+//    error; σ_lag(f) is the root mean square of those errors over the lags in [L/2, L], L = |f − x|. Beyond the
+//    last lag checked it grows in proportion to L (a limb turning about its donors drifts with time).
+//  - σ_fit, how well the donors still form the anchor's shape at f: the root mean square of their residuals
+//    after the fit, times 1 + (the target's distance from the donors' centroid) / (the donors' spread), the lever
+//    through which a rotation error reaches the target.
+#include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -41,6 +53,74 @@ Eigen::MatrixX3d DonorPositions(const Trial& trial, const std::vector<std::size_
   for (std::size_t k = 0; k < donors.size(); ++k) points.row(k) = comparators::Position(trial, frame, donors[k]);
   return points;
 }
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The target's rigid link to its donors at an anchor frame x: it carries the target to any frame where the
+// donors are present, and says how far that may be off (the header's σ_lag and σ_fit, in mm).
+class Carrier {
+ public:
+  Carrier(const Trial& trial, std::size_t target, const std::vector<std::size_t>& donors, std::size_t x)
+      : trial_(trial), donors_(donors), at_x_(DonorPositions(trial, donors, x)),
+        target_at_x_(comparators::Position(trial, x, target)), mm_(MillimetresPerUnit(trial.units)) {
+    const Eigen::RowVector3d c = at_x_.colwise().mean();
+    const double spread = std::sqrt((at_x_.rowwise() - c).rowwise().squaredNorm().mean());
+    lever_ = 1.0 + (target_at_x_ - c.transpose()).norm() / spread;  // spread > 0: the donors are not on a line
+  }
+
+  struct Estimate {
+    Eigen::Vector3d position;
+    double fit_sigma_mm;
+  };
+  Estimate Carry(const Eigen::MatrixX3d& donors_now) const {
+    const comparators::RigidMotion motion = comparators::FitRigidMotion(at_x_, donors_now);
+    double sq = 0.0;
+    for (Eigen::Index k = 0; k < at_x_.rows(); ++k)
+      sq += (motion.Apply(at_x_.row(k).transpose()) - donors_now.row(k).transpose()).squaredNorm();
+    return {motion.Apply(target_at_x_), std::sqrt(sq / static_cast<double>(at_x_.rows())) * lever_ * mm_};
+  }
+
+  // σ_lag for lags 0..max_lag (index = lag; [0] unused), checked on the frames x + outward·lag (outward −1 or +1,
+  // away from the gap); NaN everywhere when no lag could be checked.
+  std::vector<double> LagSigma(std::size_t target, std::size_t x, int outward, std::size_t max_lag) const {
+    std::vector<double> sq(max_lag + 1, 0.0), n(max_lag + 1, 0.0);  // prefix sums over the lags
+    for (std::size_t lag = 1; lag <= max_lag; ++lag) {
+      sq[lag] = sq[lag - 1];
+      n[lag] = n[lag - 1];
+      const long y = static_cast<long>(x) + outward * static_cast<long>(lag);
+      if (y < 0 || y >= static_cast<long>(trial_.frames)) continue;
+      const std::size_t fy = static_cast<std::size_t>(y);
+      bool all = trial_.present(fy, target);
+      for (std::size_t k = 0; k < donors_.size() && all; ++k) all = trial_.present(fy, donors_[k]);
+      if (!all) continue;
+      const Eigen::Vector3d miss =
+          Carry(DonorPositions(trial_, donors_, fy)).position - comparators::Position(trial_, fy, target);
+      sq[lag] += miss.squaredNorm() * mm_ * mm_;
+      n[lag] += 1.0;
+    }
+    std::vector<double> out(max_lag + 1, kNaN);
+    std::size_t last = 0;  // the longest lag checked so far
+    for (std::size_t lag = 1; lag <= max_lag; ++lag) {
+      const std::size_t from = (lag + 1) / 2;
+      const double count = n[lag] - n[from - 1];
+      if (count > 0) {
+        out[lag] = std::sqrt((sq[lag] - sq[from - 1]) / count);
+        last = lag;
+      } else if (last) {
+        out[lag] = out[last] * static_cast<double>(lag) / static_cast<double>(last);
+      }
+    }
+    return out;
+  }
+
+ private:
+  const Trial& trial_;
+  const std::vector<std::size_t>& donors_;
+  Eigen::MatrixX3d at_x_;
+  Eigen::Vector3d target_at_x_;
+  double mm_;
+  double lever_ = 1.0;
+};
 
 void FillRigid(Trial& trial, MethodContext& ctx) {
   const std::size_t wanted = static_cast<std::size_t>(ctx.options.rigid_donors);
@@ -74,18 +154,33 @@ void FillRigid(Trial& trial, MethodContext& ctx) {
       ctx.reasons[i] = "the donor markers lie on a line, which leaves the rotation about it undetermined";
       continue;
     }
-    // The target carried from an anchor x to frame f by the donors' rigid motion between them.
-    auto carried = [&](const Eigen::MatrixX3d& donors_at_x, std::size_t x, const Eigen::MatrixX3d& donors_now) {
-      return comparators::FitRigidMotion(donors_at_x, donors_now).Apply(comparators::Position(trial, x, g.marker));
-    };
+    const std::optional<Carrier> from_before =
+        before ? std::optional<Carrier>(std::in_place, trial, g.marker, donors, *before) : std::nullopt;
+    const std::optional<Carrier> from_after =
+        after ? std::optional<Carrier>(std::in_place, trial, g.marker, donors, *after) : std::nullopt;
+    const std::size_t reach = before && after ? *after - *before : g.length();  // the longest lag from an anchor
+    const std::vector<double> lag_before = before ? from_before->LagSigma(g.marker, *before, -1, reach)
+                                                  : std::vector<double>();
+    const std::vector<double> lag_after = after ? from_after->LagSigma(g.marker, *after, +1, reach)
+                                                : std::vector<double>();
+    std::vector<double>& sigma = ctx.sigma_mm[i];
+    sigma.assign(g.length(), kNaN);
     for (std::size_t f = g.first; f <= g.last; ++f) {
       const Eigen::MatrixX3d now = DonorPositions(trial, donors, f);
+      double& sigma_f = sigma[f - g.first];
       if (before && after) {
         const double s = static_cast<double>(f - *before) / static_cast<double>(*after - *before);
-        fills.Add(f, g.marker,
-                  (1.0 - s) * carried(donors_before, *before, now) + s * carried(donors_after, *after, now));
+        const Carrier::Estimate a = from_before->Carry(now), b = from_after->Carry(now);
+        fills.Add(f, g.marker, (1.0 - s) * a.position + s * b.position);
+        const double la = lag_before[f - *before], lb = lag_after[*after - f];
+        const double lag = std::isfinite(la) && std::isfinite(lb) ? (1.0 - s) * la + s * lb
+                                                                  : std::isfinite(la) ? la : lb;
+        sigma_f = std::hypot(std::isfinite(lag) ? lag : 0.0, (1.0 - s) * a.fit_sigma_mm + s * b.fit_sigma_mm);
       } else {
-        fills.Add(f, g.marker, before ? carried(donors_before, *before, now) : carried(donors_after, *after, now));
+        const Carrier::Estimate e = (before ? from_before : from_after)->Carry(now);
+        fills.Add(f, g.marker, e.position);
+        const double lag = before ? lag_before[f - *before] : lag_after[*after - f];
+        sigma_f = std::hypot(std::isfinite(lag) ? lag : 0.0, e.fit_sigma_mm);
       }
     }
   }
