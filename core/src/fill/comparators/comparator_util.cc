@@ -1,7 +1,9 @@
 #include "comparator_util.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -80,6 +82,63 @@ double SpreadAcrossLine(const Eigen::MatrixX3d& points) {
   const Eigen::MatrixX3d centred = points.rowwise() - points.colwise().mean();
   Eigen::JacobiSVD<Eigen::MatrixX3d> svd(centred);
   return svd.singularValues()(1) / std::sqrt(static_cast<double>(points.rows()));
+}
+
+std::vector<double> SelfCheckSigma(
+    const Trial& trial, std::size_t marker, std::size_t length,
+    const std::function<bool(std::size_t first, std::vector<Eigen::Vector3d>& out)>& estimate) {
+  const std::size_t frames = trial.frames;
+  std::vector<double> sigma(length, std::numeric_limits<double>::quiet_NaN());
+  if (length == 0 || frames < length + 2) return sigma;
+  // run[f]: consecutive measured samples of the marker from frame f on.
+  std::vector<std::size_t> run(frames + 1, 0);
+  for (std::size_t f = frames; f-- > 0;)
+    run[f] = trial.state_at(f, marker) == SampleState::kMeasured ? run[f + 1] + 1 : 0;
+  std::vector<std::size_t> starts;  // first frames of the stretches, the frame before each included
+  for (std::size_t f = 0; f + length + 2 <= frames; ++f)
+    if (run[f] >= length + 2) starts.push_back(f + 1);
+  if (starts.empty()) return sigma;
+  const double mm = MillimetresPerUnit(trial.units);
+  std::vector<double> squared(length, 0.0);
+  std::vector<Eigen::Vector3d> out(length);
+  std::size_t checked = 0;
+  const std::size_t windows = std::min(kSelfCheckWindows, starts.size());
+  for (std::size_t w = 0; w < windows; ++w) {
+    // Evenly spread over the stretches found, first and last included.
+    const std::size_t first = starts[windows == 1 ? 0 : w * (starts.size() - 1) / (windows - 1)];
+    if (!estimate(first, out)) continue;
+    for (std::size_t k = 0; k < length; ++k)
+      squared[k] += (out[k] - Position(trial, first + k, marker)).squaredNorm() * mm * mm;
+    ++checked;
+  }
+  if (checked == 0) return sigma;
+  for (std::size_t k = 0; k < length; ++k) sigma[k] = std::sqrt(squared[k] / static_cast<double>(checked));
+  return sigma;
+}
+
+std::size_t RefuseWhereSelfCheckFails(MethodContext& ctx, std::size_t i, const std::vector<double>& sigma,
+                                      double sigma_limit_mm, std::string_view what, std::vector<bool>& refused) {
+  const Gap& g = ctx.gaps[i];
+  refused.assign(g.length(), false);
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < g.length(); ++k) {
+    if (!(sigma[k] > sigma_limit_mm)) continue;  // NaN: nothing could check it, and the guard decides
+    refused[k] = true;
+    ++count;
+    const std::size_t f = g.first + k;
+    std::vector<LeftStretch>& left = ctx.stretches[i];
+    if (!left.empty() && left.back().last + 1 == f) {
+      left.back().last = f;
+    } else {
+      char text[64];
+      std::snprintf(text, sizeof text, "%.0f mm", sigma_limit_mm);
+      left.push_back({f, f,
+                      std::string(what) + " over " + std::to_string(g.length()) +
+                          " frames misses this marker's own measured stretches of that length by more than " +
+                          text + " RMS here (2σ beyond 10 % of the measured volume's diagonal)"});
+    }
+  }
+  return count;
 }
 
 }  // namespace gapfill::comparators

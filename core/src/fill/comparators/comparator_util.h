@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <functional>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -102,6 +104,26 @@ class PendingFills {
   };
   std::vector<Fill> fills_;
 };
+
+// An interpolating method's error measured on the marker's own samples (docs/algorithm.md, "Comparators: the
+// self-check"): the gap's length is laid over up to kSelfCheckWindows stretches, evenly spread over the trial, where
+// the marker is measured on every frame of the stretch and on the frame either side, and `estimate(first, out)`
+// writes the method's estimates for frames first … first + length − 1 into `out` (length entries) from the samples
+// outside them, or returns false where it cannot. Returns, per position in the gap, the root mean square of the
+// distance between estimate and measured sample over the stretches, in mm; NaN everywhere when no stretch could be
+// checked. Only kMeasured samples count as truth (an estimate this run wrote is none).
+constexpr std::size_t kSelfCheckWindows = 32;
+std::vector<double> SelfCheckSigma(
+    const Trial& trial, std::size_t marker, std::size_t length,
+    const std::function<bool(std::size_t first, std::vector<Eigen::Vector3d>& out)>& estimate);
+
+// The frames of gap i an interpolating method must leave given its self-check σ (SelfCheckSigma): `refused[k]` is
+// set where σ exceeds `sigma_limit_mm` (the guard's rule 6 bound, plausibility.h SigmaLimitMm), i.e. where the
+// marker's own samples show that this interpolation, over a gap this long, misses by as much as a sample outside
+// the volume; NaN refuses nothing. Each stretch of refused frames is named in ctx.stretches[i], `what` (the method's
+// interpolation) and the bound in its reason. Returns how many frames were refused.
+std::size_t RefuseWhereSelfCheckFails(MethodContext& ctx, std::size_t i, const std::vector<double>& sigma,
+                                      double sigma_limit_mm, std::string_view what, std::vector<bool>& refused);
 
 // ---------------------------------------------------------------------------------------------------------------
 

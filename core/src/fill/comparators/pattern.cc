@@ -9,7 +9,14 @@
 // standard deviation over the frames both are present (the one that moves most like the target), among those
 // present throughout [a, b]. Like Nexus, it does not fill gaps touching the first or last frame: with one end
 // only, the offset could not be blended and the donor's drift relative to the target would go uncorrected.
+//
+// Each sample's σ is the self-check's (comparator_util.h SelfCheckSigma): the same donor's shape over stretches of
+// the gap's length where the marker and the donor are measured. Unlike linear and spline, pattern does not refuse
+// frames on it (the guard's rule 6 uses it where few partners are measured): how well a donor follows the target
+// elsewhere in the trial says less about the gap than how the marker itself moves (docs/algorithm.md, "the
+// self-check").
 #include <string>
+#include <vector>
 
 #include "comparator_util.h"
 #include "fill/methods.h"
@@ -35,13 +42,23 @@ void FillPattern(Trial& trial, MethodContext& ctx) {
       ctx.reasons[i] = "no other marker is present throughout the gap and on the frames either side";
       continue;
     }
-    const std::size_t d = donors.front();
-    const Eigen::Vector3d offset_a = comparators::Position(trial, a, g.marker) - comparators::Position(trial, a, d);
-    const Eigen::Vector3d offset_b = comparators::Position(trial, b, g.marker) - comparators::Position(trial, b, d);
-    for (std::size_t f = g.first; f <= g.last; ++f) {
-      const double s = static_cast<double>(f - a) / static_cast<double>(b - a);
-      fills.Add(f, g.marker, comparators::Position(trial, f, d) + (1.0 - s) * offset_a + s * offset_b);
-    }
+    const std::size_t d = donors.front(), length = g.length();
+    // The donor's displacement over frames [first, first + length), blended to meet the target on either side.
+    auto shaped = [&](std::size_t first, std::vector<Eigen::Vector3d>& out) {
+      const std::size_t x = first - 1, y = first + length;
+      if (!comparators::PresentThroughout(trial, d, x, y)) return false;
+      const Eigen::Vector3d offset_x = comparators::Position(trial, x, g.marker) - comparators::Position(trial, x, d);
+      const Eigen::Vector3d offset_y = comparators::Position(trial, y, g.marker) - comparators::Position(trial, y, d);
+      for (std::size_t k = 0; k < length; ++k) {
+        const double s = static_cast<double>(k + 1) / static_cast<double>(length + 1);
+        out[k] = comparators::Position(trial, first + k, d) + (1.0 - s) * offset_x + s * offset_y;
+      }
+      return true;
+    };
+    ctx.sigma_mm[i] = comparators::SelfCheckSigma(trial, g.marker, length, shaped);
+    std::vector<Eigen::Vector3d> estimate(length);
+    shaped(g.first, estimate);
+    for (std::size_t k = 0; k < length; ++k) fills.Add(g.first + k, g.marker, estimate[k]);
   }
   fills.WriteTo(trial);
 }

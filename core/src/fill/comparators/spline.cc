@@ -7,12 +7,16 @@
 // influence decays by about a factor 0.27 per knot, so 10 knots a side make the fill practically independent of
 // the window while keeping the cost per gap constant. Natural end conditions (zero second derivative) apply at the
 // window's ends, far from the gap.
+//
+// Each sample's σ is the self-check's (comparator_util.h SelfCheckSigma): the same spline over stretches of the
+// gap's length where the marker is measured; where 2σ exceeds the guard's rule 6 bound the frame is left.
 #include <algorithm>
 #include <string>
 #include <vector>
 
 #include "comparator_util.h"
 #include "fill/methods.h"
+#include "fill/plausibility.h"
 
 namespace gapfill {
 namespace {
@@ -59,7 +63,38 @@ class NaturalCubicSpline {
   std::vector<double> x_, y_, m_;
 };
 
+// The spline through the marker's samples within kContextFrames of frames [first, first + out.size()) and not in
+// them, evaluated on those frames; false (with the knots counted on each side) when a side has too few knots.
+bool Interpolate(const Trial& trial, std::size_t marker, std::size_t first, std::vector<Eigen::Vector3d>& out,
+                 std::size_t& before, std::size_t& after) {
+  const std::size_t last = first + out.size() - 1;
+  std::vector<double> x;
+  before = after = 0;
+  const std::size_t from = first >= kContextFrames ? first - kContextFrames : 0;
+  const std::size_t to = std::min(trial.frames - 1, last + kContextFrames);
+  for (std::size_t f = from; f <= to; ++f) {
+    if (f >= first && f <= last) continue;
+    if (!trial.present(f, marker)) continue;
+    x.push_back(static_cast<double>(f));
+    (f < first ? before : after) += 1;
+  }
+  if (before < kMinKnotsPerSide || after < kMinKnotsPerSide) return false;
+  std::vector<NaturalCubicSpline> axes;
+  for (int k = 0; k < 3; ++k) {
+    std::vector<double> y;
+    for (double f : x) y.push_back(trial.at(static_cast<std::size_t>(f), marker)[k]);
+    axes.emplace_back(x, std::move(y));
+  }
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const double t = static_cast<double>(first + k);
+    out[k] = {axes[0](t), axes[1](t), axes[2](t)};
+  }
+  return true;
+}
+
 void FillSpline(Trial& trial, MethodContext& ctx) {
+  const double sigma_limit_mm = SigmaLimitMm(trial);
+  std::vector<bool> refused;
   for (std::size_t i = 0; i < ctx.gaps.size(); ++i) {
     const Gap& g = ctx.gaps[i];
     const auto action = comparators::BeginGap(
@@ -67,33 +102,23 @@ void FillSpline(Trial& trial, MethodContext& ctx) {
         "spline interpolation needs valid samples on both sides (it does not extrapolate)");
     if (action == comparators::GapAction::kStop) return;
     if (action == comparators::GapAction::kSkip) continue;
-    std::vector<std::size_t> knots;
+    std::vector<Eigen::Vector3d> estimate(g.length());
     std::size_t before = 0, after = 0;
-    const std::size_t from = g.first >= kContextFrames ? g.first - kContextFrames : 0;
-    const std::size_t to = std::min(trial.frames - 1, g.last + kContextFrames);
-    for (std::size_t f = from; f <= to; ++f) {
-      if (f >= g.first && f <= g.last) continue;
-      if (!trial.present(f, g.marker)) continue;
-      knots.push_back(f);
-      (f < g.first ? before : after) += 1;
-    }
-    if (before < kMinKnotsPerSide || after < kMinKnotsPerSide) {
+    if (!Interpolate(trial, g.marker, g.first, estimate, before, after)) {
       ctx.reasons[i] = "spline interpolation needs at least 2 valid samples on each side within " +
                        std::to_string(kContextFrames) + " frames (found " + std::to_string(before) + " before, " +
                        std::to_string(after) + " after)";
       continue;
     }
-    std::vector<double> x(knots.begin(), knots.end());
-    std::vector<NaturalCubicSpline> axes;
-    for (int k = 0; k < 3; ++k) {
-      std::vector<double> y;
-      for (std::size_t f : knots) y.push_back(trial.at(f, g.marker)[k]);
-      axes.emplace_back(x, std::move(y));
-    }
-    for (std::size_t f = g.first; f <= g.last; ++f) {
-      const double t = static_cast<double>(f);
-      comparators::WriteFilled(trial, f, g.marker, {axes[0](t), axes[1](t), axes[2](t)});
-    }
+    ctx.sigma_mm[i] = comparators::SelfCheckSigma(
+        trial, g.marker, g.length(), [&](std::size_t first, std::vector<Eigen::Vector3d>& out) {
+          std::size_t b = 0, a = 0;
+          return Interpolate(trial, g.marker, first, out, b, a);
+        });
+    comparators::RefuseWhereSelfCheckFails(ctx, i, ctx.sigma_mm[i], sigma_limit_mm, "spline interpolation",
+                                           refused);
+    for (std::size_t k = 0; k < g.length(); ++k)
+      if (!refused[k]) comparators::WriteFilled(trial, g.first + k, g.marker, estimate[k]);
   }
 }
 
