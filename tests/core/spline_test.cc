@@ -48,6 +48,27 @@ TEST(SplineFill, ReproducesStraightLineMotionExactly) {
   EXPECT_LT(testing::MaxErrorMm(truth, r.trial, 0, 70, 72), 1e-9);
 }
 
+// The comparators' "input only" rule (docs/algorithm.md, "Comparators"): a gap's knots are measured samples, never
+// another gap's fill. Gap A lies in gap B's knot window; filled forward in time A comes first, and in the trial
+// mirrored in time B does. B's fill must be the same both ways.
+TEST(SplineFill, EstimatesEachGapFromMeasuredSamplesOnlyWhateverTheGapOrder) {
+  Trial t = testing::SmoothCurveBesideStillMarker(400);
+  testing::RemoveSamples(t, 0, 100, 104);  // A
+  testing::RemoveSamples(t, 0, 108, 127);  // B: A's frames are among its 10 frames of knots before it
+  Trial mirrored = t;
+  for (std::size_t f = 0; f < t.frames; ++f)
+    for (std::size_t m = 0; m < t.markers(); ++m) {
+      for (int k = 0; k < 3; ++k) mirrored.at(t.frames - 1 - f, m)[k] = t.at(f, m)[k];
+      mirrored.state[mirrored.sample(t.frames - 1 - f, m)] = t.state_at(f, m);
+    }
+  const FillResult forward = Fill(t, Spline()), backward = Fill(mirrored, Spline());
+  for (std::size_t f = 108; f <= 127; ++f) {
+    ASSERT_EQ(forward.trial.state_at(f, 0), SampleState::kFilled) << f;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(forward.trial.at(f, 0)[k], backward.trial.at(t.frames - 1 - f, 0)[k], 1e-9) << "frame " << f;
+  }
+}
+
 TEST(SplineFill, LeavesStartAndEndGapsMissingWithReason) {
   Trial t = testing::SmoothCurveBesideStillMarker(200);
   testing::RemoveSamples(t, 0, 0, 9);

@@ -95,6 +95,7 @@ bool Interpolate(const Trial& trial, std::size_t marker, std::size_t first, std:
 void FillSpline(Trial& trial, MethodContext& ctx) {
   const double sigma_limit_mm = SigmaLimitMm(trial);
   std::vector<bool> refused;
+  comparators::PendingFills fills;  // a gap's knots are measured samples, never another gap's fill
   for (std::size_t i = 0; i < ctx.gaps.size(); ++i) {
     const Gap& g = ctx.gaps[i];
     const auto action = comparators::BeginGap(
@@ -118,8 +119,9 @@ void FillSpline(Trial& trial, MethodContext& ctx) {
     comparators::RefuseWhereSelfCheckFails(ctx, i, ctx.sigma_mm[i], sigma_limit_mm, "spline interpolation",
                                            refused);
     for (std::size_t k = 0; k < g.length(); ++k)
-      if (!refused[k]) comparators::WriteFilled(trial, g.first + k, g.marker, estimate[k]);
+      if (!refused[k]) fills.Add(g.first + k, g.marker, estimate[k]);
   }
+  fills.WriteTo(trial);
 }
 
 }  // namespace
