@@ -99,6 +99,15 @@ TEST(RigidFill, EstimatesItsErrorFromHowWellTheRigidModelHoldsWhereTheMarkerIsMe
   const std::vector<double>& tiny = exact.report.gaps[0].sigma_mm;
   ASSERT_EQ(tiny.size(), 80u);
   for (double s : tiny) EXPECT_LT(s, 0.1);  // a rigid cluster: the model holds to rounding
+  // The anchor need not be next to the gap: with the other markers missing on frames 218-219 it is frame 217,
+  // three frames before the gap, and the lags reach 82 frames over its 80.
+  for (std::size_t m = 1; m < 5; ++m) testing::RemoveSamples(rigid, m, 218, 219);
+  const FillResult farther = Fill(rigid, Rigid());
+  for (const GapReport& g : farther.report.gaps) {
+    if (g.gap.marker != 0) continue;
+    ASSERT_EQ(g.sigma_mm.size(), 80u);
+    for (double s : g.sigma_mm) EXPECT_LT(s, 0.1);
+  }
 
   // M1 slides 120 mm to and fro against the other four (a marker on another segment than its donors), passing
   // its place in the cluster at frame 219, the gap's anchor, as fast one way as the other: carried rigidly from

@@ -158,7 +158,9 @@ void FillRigid(Trial& trial, MethodContext& ctx) {
         before ? std::optional<Carrier>(std::in_place, trial, g.marker, donors, *before) : std::nullopt;
     const std::optional<Carrier> from_after =
         after ? std::optional<Carrier>(std::in_place, trial, g.marker, donors, *after) : std::nullopt;
-    const std::size_t reach = before && after ? *after - *before : g.length();  // the longest lag from an anchor
+    // The longest lag from an anchor to a frame of the gap (an anchor need not be next to the gap: a donor may be
+    // missing there).
+    const std::size_t reach = before && after ? *after - *before : before ? g.last - *before : *after - g.first;
     const std::vector<double> lag_before = before ? from_before->LagSigma(g.marker, *before, -1, reach)
                                                   : std::vector<double>();
     const std::vector<double> lag_after = after ? from_after->LagSigma(g.marker, *after, +1, reach)
