@@ -169,7 +169,10 @@ test('load, fill (linear), undo and export of a generated plain CSV give the exa
   assert.equal(filled.report.samplesFilled, 10);
   assert.deepEqual(filled.report.gaps.map((g) => [g.marker, g.first, g.last, g.status, g.filledSamples]),
                    [[1, 10, 19, 'filled', 10]]);
-  assert.equal(filled.report.gaps[0].sigmaMm, null, 'linear estimates no per-frame error');
+  // linear's self-check: the same interpolation over M2's measured stretches of 10 frames, exact on straight lines.
+  const sigma = filled.report.gaps[0].sigmaMm;
+  assert.ok(sigma instanceof Float32Array && sigma.length === 10, 'one σ per frame of the gap');
+  assert.ok([...sigma].every((v) => v >= 0 && v < 1e-6), `σ of a straight line: ${[...sigma]}`);
   assert.equal(filled.report.gaps[0].estimatedErrorMm, null);
   for (let f = 0; f < frames; f++)
     for (let m = 0; m < markers; m++) {
