@@ -1,4 +1,5 @@
 // auto: per gap, the candidate with the lowest error on knock-outs of the same shape inside the trial.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -65,26 +66,39 @@ TEST(AutoFill, WritesALoneCandidatesSampleOnlyWhereSomethingVouchesForIt) {
   const FillResult both = Fill(t, Auto("rigid,pca"));
   EXPECT_EQ(both.report.gaps[0].status, GapStatus::kFilled);
   EXPECT_LT(testing::MaxErrorMm(truth, both.trial, 2, 0, 79), 0.1);
-  // pca alone: nothing corroborates it and it estimates no error of its own, so only the frames within
-  // partnerless_horizon_s (0.2 s, 20 frames) of the marker's own samples are written.
-  const FillResult alone = Fill(t, Auto("pca"));
-  const GapReport& g = alone.report.gaps[0];
-  EXPECT_EQ(g.status, GapStatus::kPartlyFilled);
-  EXPECT_EQ(g.filled_samples, 20u);
-  EXPECT_EQ(alone.trial.state_at(60, 2), SampleState::kFilled);
-  EXPECT_EQ(alone.trial.state_at(59, 2), SampleState::kMissing);
-  EXPECT_NE(g.reason.find("frames 0-59: only pca filled it and nothing corroborates that"), std::string::npos)
-      << g.reason;
+  // pca alone: nothing corroborates it, but its own σ (a fraction of a millimetre on a rigid cluster) vouches.
+  const FillResult pca = Fill(t, Auto("pca"));
+  EXPECT_EQ(pca.report.gaps[0].status, GapStatus::kFilled) << pca.report.gaps[0].reason;
   // rigid alone: its own σ, checked on the cluster's measured frames, is a fraction of a millimetre there.
   const FillResult vouched = Fill(t, Auto("rigid"));
   EXPECT_EQ(vouched.report.gaps[0].status, GapStatus::kFilled) << vouched.report.gaps[0].reason;
   EXPECT_LT(testing::MaxErrorMm(truth, vouched.trial, 2, 0, 79), 0.1);
 }
 
-TEST(AutoFill, ALoneCandidatesOwnSigmaVouchesOnlyWhileTwoSigmaStaysWithinTheVolumesMargin) {
+TEST(AutoFill, ALoneCandidateWithoutASigmaIsWrittenOnlyWithinTheHorizonOfTheMarkersOwnSamples) {
+  // CURVE is measured in stretches of 39 frames, so linear's self-check has no stretch as long as the 81-frame gap
+  // and it estimates no error there; alone, it is written only within partnerless_horizon_s (0.2 s, 20 frames).
+  Trial t = testing::SmoothCurveBesideStillMarker(400);
+  for (std::size_t f = 20; f < t.frames; f += 40) testing::RemoveSamples(t, 0, f, f);
+  testing::RemoveSamples(t, 0, 181, 259);  // with the holes at 180 and 260: frames 180-260 missing
+  const FillResult r = Fill(t, Auto("linear"));
+  const GapReport* g = nullptr;
+  for (const GapReport& x : r.report.gaps)
+    if (x.gap.first == 180) g = &x;
+  ASSERT_NE(g, nullptr);
+  ASSERT_EQ(g->gap.last, 260u);
+  for (std::size_t f = 180; f <= 260; ++f) {
+    const bool near = f < 200 || f > 240;
+    EXPECT_EQ(r.trial.state_at(f, 0) == SampleState::kFilled, near) << "frame " << f;
+  }
+  EXPECT_NE(g->reason.find("frames 200-240: only linear filled it and nothing corroborates that"), std::string::npos)
+      << g->reason;
+}
+
+TEST(AutoFill, ALoneCandidatesOwnSigmaVouchesOnlyWhileTwoSigmaStaysWithinAgreementsReach) {
   // M1 slides 120 mm to and fro against the rest of the cluster, so rigid's σ for the gap at the trial's end
-  // grows with the time from the anchor, past the bound (5 % of the measured volume's diagonal) some way beyond
-  // the horizon.
+  // grows with the time from the anchor, past the bound (2σ within 100 mm, the most two candidates may lie apart
+  // and agree, or within 10 % of the measured volume's diagonal if that is less) some way beyond the horizon.
   Trial t = testing::RigidClusterTrial(300, 5);
   const Eigen::Vector3d along = Eigen::Vector3d(1.0, -0.5, 0.3).normalized();
   for (std::size_t f = 0; f < t.frames; ++f) {
@@ -99,7 +113,7 @@ TEST(AutoFill, ALoneCandidatesOwnSigmaVouchesOnlyWhileTwoSigmaStaysWithinTheVolu
         lo = lo.cwiseMin(Eigen::Vector3d(t.at(f, m)[0], t.at(f, m)[1], t.at(f, m)[2]));
         hi = hi.cwiseMax(Eigen::Vector3d(t.at(f, m)[0], t.at(f, m)[1], t.at(f, m)[2]));
       }
-  const double limit_mm = 0.05 * (hi - lo).norm();
+  const double limit_mm = std::min(0.05 * (hi - lo).norm(), 50.0);  // 2σ within 100 mm, and within the margin
   FillOptions rigid;
   rigid.method = "rigid";
   const std::vector<double> sigma = Fill(t, rigid).report.gaps[0].sigma_mm;  // what rigid says of itself

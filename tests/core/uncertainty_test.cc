@@ -163,7 +163,7 @@ TEST_P(Uncertainty, TwoSigmaCoversMostKnockedOutSamplesOfSharedFullBodyTrials) {
   ExpectInBand(all);
 }
 
-INSTANTIATE_TEST_SUITE_P(Methods, Uncertainty, ::testing::Values("gomes2021", "gomes2021_rigid", "rigid"));
+INSTANTIATE_TEST_SUITE_P(Methods, Uncertainty, ::testing::Values("gomes2021", "gomes2021_rigid", "rigid", "pca"));
 
 TEST(Uncertainty, SplitFillsReportTheSigmaFillReports) {
   Trial t = Walker();
@@ -196,7 +196,7 @@ TEST(Uncertainty, DISABLED_PaperProtocolCoverage) {
   const auto dir = testing::SharedDataDir();
   if (!dir) GTEST_SKIP() << "SKIPPED: ../shared/data not found (bare clone)";
   const ProtocolOptions grid;
-  for (const std::string method : {"gomes2021", "gomes2021_rigid", "rigid"}) {
+  for (const std::string method : {"gomes2021", "gomes2021_rigid", "rigid", "pca"}) {
     Coverage all;
     for (const char* name : {"cmu_85_02_jumptwist.c3d", "cmu_01_01_playground_jumps.c3d", "hdm05_mm_01-02_03.c3d",
                              "hdm05_dg_06-03_03.c3d"}) {

@@ -508,7 +508,9 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
   }
   const double mm_per_unit = MillimetresPerUnit(trial.units);
   const std::size_t horizon = FramesIn(ctx.options.partnerless_horizon_s, trial.rate);
-  const double sigma_limit_mm = SigmaLimitMm(input);
+  // A lone candidate vouches for itself only as far as a second would have to agree with it: 2σ within
+  // kDisagreementMm, and within the guard's rule 6 bound on a small volume.
+  const double vouch_sigma_mm = std::min(SigmaLimitMm(input), kDisagreementMm / 2.0);
   const std::size_t blend_side = FramesIn(kBlendSeconds / 2.0, trial.rate);
   char horizon_text[32];
   std::snprintf(horizon_text, sizeof horizon_text, "%g", ctx.options.partnerless_horizon_s);
@@ -530,10 +532,10 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
       offered.clear();
       for (std::size_t c : order[i])
         if (filled[c].state_at(f, g.marker) == SampleState::kFilled) offered.push_back(c);
-      // Something vouches for a lone candidate's sample: its own σ, where that keeps 2σ within the volume's
-      // margin (the guard's rule 6 bound), or the marker's own samples within partnerless_horizon_s (as the
-      // guard's rule 4 lets them tie a sample with no partner measured).
-      const bool vouched = offered.size() == 1 && (own(offered.front(), f - g.first) <= sigma_limit_mm ||
+      // Something vouches for a lone candidate's sample: its own σ, where that keeps 2σ within what a second
+      // candidate's agreement would allow (vouch_sigma_mm), or the marker's own samples within
+      // partnerless_horizon_s (as the guard's rule 4 lets them tie a sample with no partner measured).
+      const bool vouched = offered.size() == 1 && (own(offered.front(), f - g.first) <= vouch_sigma_mm ||
                                                    FramesToOwnSamples(g, f, trial.frames) <= horizon);
       const std::size_t pick = Consensus(filled, offered, vouched, rank[i], f, g.marker, mm_per_unit);
       if (pick == kDisagree || pick == kUncorroborated) {
@@ -543,8 +545,8 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
             pick == kUncorroborated
                 ? "only " + names.front() +
                       " filled it and nothing corroborates that: no other candidate reached it, " + names.front() +
-                      " estimates no error of its own or one that puts 2σ beyond 10 % of the measured volume's " +
-                      "diagonal, and the marker's own samples are more than " + horizon_text +
+                      " estimates no error of its own there or one that puts 2σ beyond 100 mm (or beyond 10 % of " +
+                      "the measured volume's diagonal), and the marker's own samples are more than " + horizon_text +
                       " s away (partnerless_horizon_s)"
                 : ListOf(names) + ", the only candidates that filled it, disagree by more than their expected " +
                       "errors allow";

@@ -18,10 +18,13 @@
 //     MinCumSV, 0.99).
 //  5. Reconstruct each gap row from its zeroed form m₀: its scores in the N₀ basis, changed to the N basis and
 //     mapped back, x̂ = m₀ V₀ (V₀ᵀ V) Vᵀ; then undo the weights, the normalisation and the body frame.
+//  6. σ per filled sample (MethodContext::sigma_mm): the reconstruction's RMS miss of the target on the training
+//     frames, scaled up where the gap frame's zeroed row lies farther off the N₀ subspace than theirs did.
 // The authors' code multiplies the scores by T = Vᵀ V₀, the transpose of the change of basis V₀ᵀ V used here; the
 // two agree when the bases match up to sign, which the small missing-marker weight arranges.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -187,17 +190,43 @@ void FillPca(Trial& trial, MethodContext& ctx) {
     for (Eigen::Index r = 0; r < n_rows.rows(); ++r) reach = std::max(reach, n_rows.row(r).head<3>().norm());
     Eigen::RowVectorXd mean_zeroed = mean;
     mean_zeroed.head<3>().setZero();
+    // 6. Uncertainty (docs/algorithm.md, "pca", step 6): the same reconstruction of the target on the training frames,
+    //    from their zeroed rows, misses the measured target by σ_train RMS; a gap frame whose neighbours' posture
+    //    lies farther off the N₀ subspace than the training frames did on average (its residual r = |m₀ − m₀V₀V₀ᵀ|
+    //    against their RMS r̄) is that much less like what was learnt: σ(f) = σ_train · max(1, r(f) / r̄).
+    const Eigen::MatrixXd to_target = projector.leftCols<3>();  // the target's columns of the reconstruction
+    auto reconstruct = [&](const Eigen::RowVectorXd& m0) {
+      const Eigen::RowVector3d x = m0 * to_target;
+      return Eigen::Vector3d((mean.head<3>() + x.cwiseQuotient(scale.head<3>())).transpose());
+    };
+    auto off_subspace = [&](const Eigen::RowVectorXd& m0) {
+      return std::sqrt(std::max(0.0, m0.squaredNorm() - (m0 * v0).squaredNorm()));  // V₀'s columns: orthonormal
+    };
+    double missed = 0.0, residual = 0.0;
+    for (Eigen::Index r = 0; r < n_rows.rows(); ++r) {
+      Eigen::RowVectorXd m0 = (n_rows.row(r) - mean_zeroed).cwiseProduct(scale);
+      m0.head<3>().setZero();
+      missed += (reconstruct(m0) - n_rows.row(r).head<3>().transpose()).squaredNorm();
+      residual += off_subspace(m0) * off_subspace(m0);
+    }
+    const double rows = static_cast<double>(n_rows.rows());
+    const double sigma_train_mm = std::sqrt(missed / rows) * MillimetresPerUnit(trial.units);
+    const double residual_rms = std::sqrt(residual / rows);
     for (std::size_t gap_index : gaps_of[target]) {
+      const Gap& g = ctx.gaps[gap_index];
+      std::vector<double>& sigma_mm = ctx.sigma_mm[gap_index];
+      sigma_mm.assign(g.length(), std::numeric_limits<double>::quiet_NaN());
       std::size_t refused = 0;
-      for (std::size_t f = ctx.gaps[gap_index].first; f <= ctx.gaps[gap_index].last; ++f) {
+      for (std::size_t f = g.first; f <= g.last; ++f) {
         const Eigen::RowVectorXd m0 = (body_row(f) - mean_zeroed).cwiseProduct(scale);  // target columns stay 0
-        const Eigen::RowVectorXd x = m0 * projector;
-        const Eigen::Vector3d body = (mean.head<3>() + x.head<3>().cwiseQuotient(scale.head<3>())).transpose();
+        const Eigen::Vector3d body = reconstruct(m0);
         if (!(body.norm() <= 2.0 * reach + eps)) {
           ++refused;
           continue;
         }
         fills.Add(f, target, body + centroid(f));
+        sigma_mm[f - g.first] =
+            sigma_train_mm * (residual_rms > 0.0 ? std::max(1.0, off_subspace(m0) / residual_rms) : 1.0);
       }
       if (refused > 0)
         ctx.reasons[gap_index] = "pca: the neighbours' posture in these frames lies outside what the training "

@@ -2,8 +2,8 @@
 // Nexus's "Spline Fill" (a local cubic that uses only the gapped trajectory). It interpolates and never
 // extrapolates, so a gap touching the first or last frame stays missing, with a reason.
 //
-// Choice (docs/algorithm.md, "Comparators"): the knots are the marker's valid samples within kContextFrames frames before and
-// after the gap (other gaps inside that window simply contribute no knots). An interpolating cubic spline's
+// Choice (docs/algorithm.md, "Comparators"): the knots are the marker's valid samples within kContextFrames frames
+// before and after the gap (other gaps inside that window simply contribute no knots). An interpolating cubic spline's
 // influence decays by about a factor 0.27 per knot, so 10 knots a side make the fill practically independent of
 // the window while keeping the cost per gap constant. Natural end conditions (zero second derivative) apply at the
 // window's ends, far from the gap.
