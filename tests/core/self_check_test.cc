@@ -95,7 +95,8 @@ TEST_P(Refusing, LeavesTheFramesWhereTheMarkersOwnSamplesShowTheMethodMissesByTo
     left += !written;
   }
   EXPECT_GT(left, 10u);
-  EXPECT_NE(g.reason.find("over 90 frames misses this marker's own measured stretches of that length by more than"),
+  EXPECT_NE(g.reason.find("interpolation across a gap this long misses this marker's own measured stretches of the "
+                          "same length by more than"),
             std::string::npos)
       << g.reason;
 }

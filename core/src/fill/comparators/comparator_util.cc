@@ -133,9 +133,9 @@ std::size_t RefuseWhereSelfCheckFails(MethodContext& ctx, std::size_t i, const s
       char text[64];
       std::snprintf(text, sizeof text, "%.0f mm", sigma_limit_mm);
       left.push_back({f, f,
-                      std::string(what) + " over " + std::to_string(g.length()) +
-                          " frames misses this marker's own measured stretches of that length by more than " +
-                          text + " RMS here (2σ beyond 10 % of the measured volume's diagonal)"});
+                      std::string(what) + " across a gap this long misses this marker's own measured stretches of " +
+                          "the same length by more than " + text +
+                          " RMS here (2σ beyond 10 % of the measured volume's diagonal)"});
     }
   }
   return count;
