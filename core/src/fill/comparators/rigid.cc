@@ -18,7 +18,9 @@
 //  - σ_lag, how far the model drifts over time: the target carried from the anchor x by the donors' motion to the
 //    frames at lag 1, 2, … on the side of x away from the gap, where the target is measured, misses it by some
 //    error; σ_lag(f) is the root mean square of those errors over the lags in [L/2, L], L = |f − x|. Beyond the
-//    last lag checked it grows in proportion to L (a limb turning about its donors drifts with time).
+//    last lag checked it grows in proportion to L (a limb turning about its donors drifts with time); where no lag
+//    could be checked at all (the marker and its donors are never measured together on that side), σ is σ_fit
+//    alone.
 //  - σ_fit, how well the donors still form the anchor's shape at f: the root mean square of their residuals
 //    after the fit, times 1 + (the target's distance from the donors' centroid) / (the donors' spread), the lever
 //    through which a rotation error reaches the target.

@@ -3,10 +3,10 @@
 // extrapolates, so a gap touching the first or last frame stays missing, with a reason.
 //
 // Choice (docs/algorithm.md, "Comparators"): the knots are the marker's valid samples within kContextFrames frames
-// before and after the gap (other gaps inside that window simply contribute no knots). An interpolating cubic spline's
-// influence decays by about a factor 0.27 per knot, so 10 knots a side make the fill practically independent of
-// the window while keeping the cost per gap constant. Natural end conditions (zero second derivative) apply at the
-// window's ends, far from the gap.
+// before and after the gap (other gaps inside that window simply contribute no knots). An interpolating cubic
+// spline's influence decays by about a factor 0.27 per knot, so 10 knots a side make the fill practically
+// independent of the window while keeping the cost per gap constant. Natural end conditions (zero second
+// derivative) apply at the window's ends, far from the gap.
 //
 // Each sample's σ is the self-check's (comparator_util.h SelfCheckSigma): the same spline over stretches of the
 // gap's length where the marker is measured; where 2σ exceeds the guard's rule 6 bound the frame is left.
