@@ -116,15 +116,13 @@ std::vector<double> SelfCheckSigma(
   return sigma;
 }
 
-std::size_t RefuseWhereSelfCheckFails(MethodContext& ctx, std::size_t i, const std::vector<double>& sigma,
-                                      double sigma_limit_mm, std::string_view what, std::vector<bool>& refused) {
+void RefuseWhereSelfCheckFails(MethodContext& ctx, std::size_t i, const std::vector<double>& sigma,
+                               double sigma_limit_mm, std::string_view what, std::vector<bool>& refused) {
   const Gap& g = ctx.gaps[i];
   refused.assign(g.length(), false);
-  std::size_t count = 0;
   for (std::size_t k = 0; k < g.length(); ++k) {
     if (!(sigma[k] > sigma_limit_mm)) continue;  // NaN: nothing could check it, and the guard decides
     refused[k] = true;
-    ++count;
     const std::size_t f = g.first + k;
     std::vector<LeftStretch>& left = ctx.stretches[i];
     if (!left.empty() && left.back().last + 1 == f) {
@@ -138,7 +136,6 @@ std::size_t RefuseWhereSelfCheckFails(MethodContext& ctx, std::size_t i, const s
                           " RMS here (2σ beyond 10 % of the measured volume's diagonal)"});
     }
   }
-  return count;
 }
 
 }  // namespace gapfill::comparators

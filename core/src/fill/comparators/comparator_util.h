@@ -121,9 +121,9 @@ std::vector<double> SelfCheckSigma(
 // set where σ exceeds `sigma_limit_mm` (the guard's rule 6 bound, plausibility.h SigmaLimitMm), i.e. where the
 // marker's own samples show that this interpolation, over a gap this long, misses by as much as a sample outside
 // the volume; NaN refuses nothing. Each stretch of refused frames is named in ctx.stretches[i], `what` (the method's
-// interpolation) and the bound in its reason. Returns how many frames were refused.
-std::size_t RefuseWhereSelfCheckFails(MethodContext& ctx, std::size_t i, const std::vector<double>& sigma,
-                                      double sigma_limit_mm, std::string_view what, std::vector<bool>& refused);
+// interpolation) and the bound in its reason.
+void RefuseWhereSelfCheckFails(MethodContext& ctx, std::size_t i, const std::vector<double>& sigma,
+                               double sigma_limit_mm, std::string_view what, std::vector<bool>& refused);
 
 // ---------------------------------------------------------------------------------------------------------------
 

@@ -207,7 +207,8 @@ void FillPca(Trial& trial, MethodContext& ctx) {
       Eigen::RowVectorXd m0 = (n_rows.row(r) - mean_zeroed).cwiseProduct(scale);
       m0.head<3>().setZero();
       missed += (reconstruct(m0) - n_rows.row(r).head<3>().transpose()).squaredNorm();
-      residual += off_subspace(m0) * off_subspace(m0);
+      const double r0 = off_subspace(m0);
+      residual += r0 * r0;
     }
     const double rows = static_cast<double>(n_rows.rows());
     const double sigma_train_mm = std::sqrt(missed / rows) * MillimetresPerUnit(trial.units);

@@ -58,12 +58,14 @@ Eigen::MatrixX3d DonorPositions(const Trial& trial, const std::vector<std::size_
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The target's rigid link to its donors at an anchor frame x: it carries the target to any frame where the
-// donors are present, and says how far that may be off (the header's σ_lag and σ_fit, in mm).
+// The target's rigid link to its donors at an anchor frame x (`at_x`: the donors' positions there): it carries
+// the target to any frame where the donors are present, and says how far that may be off (the header's σ_lag and
+// σ_fit, in mm).
 class Carrier {
  public:
-  Carrier(const Trial& trial, std::size_t target, const std::vector<std::size_t>& donors, std::size_t x)
-      : trial_(trial), donors_(donors), at_x_(DonorPositions(trial, donors, x)),
+  Carrier(const Trial& trial, std::size_t target, const std::vector<std::size_t>& donors, std::size_t x,
+          const Eigen::MatrixX3d& at_x)
+      : trial_(trial), donors_(donors), at_x_(at_x),
         target_at_x_(comparators::Position(trial, x, target)), mm_(MillimetresPerUnit(trial.units)) {
     const Eigen::RowVector3d c = at_x_.colwise().mean();
     const double spread = std::sqrt((at_x_.rowwise() - c).rowwise().squaredNorm().mean());
@@ -157,9 +159,9 @@ void FillRigid(Trial& trial, MethodContext& ctx) {
       continue;
     }
     const std::optional<Carrier> from_before =
-        before ? std::optional<Carrier>(std::in_place, trial, g.marker, donors, *before) : std::nullopt;
+        before ? std::optional<Carrier>(std::in_place, trial, g.marker, donors, *before, donors_before) : std::nullopt;
     const std::optional<Carrier> from_after =
-        after ? std::optional<Carrier>(std::in_place, trial, g.marker, donors, *after) : std::nullopt;
+        after ? std::optional<Carrier>(std::in_place, trial, g.marker, donors, *after, donors_after) : std::nullopt;
     // The longest lag from an anchor to a frame of the gap (an anchor need not be next to the gap: a donor may be
     // missing there).
     const std::size_t reach = before && after ? *after - *before : before ? g.last - *before : *after - g.first;
