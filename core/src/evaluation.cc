@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "fill/plausibility.h"
 #include "gapfill/error.h"
 
 namespace gapfill {
@@ -340,7 +341,13 @@ double OcclusionScore::coverage_supported() const {
                            : std::numeric_limits<double>::quiet_NaN();
 }
 
-OcclusionScore ScoreOcclusions(const Trial& truth, const Trial& filled, const KnockoutMask& mask) {
+double OcclusionScore::coverage_fillable() const {
+  return removed_fillable ? static_cast<double>(filled_fillable) / static_cast<double>(removed_fillable)
+                          : std::numeric_limits<double>::quiet_NaN();
+}
+
+OcclusionScore ScoreOcclusions(const Trial& truth, const Trial& filled, const KnockoutMask& mask,
+                               const std::vector<std::uint8_t>& beyond) {
   const std::size_t n = truth.markers();
   if (mask.frames != truth.frames || mask.markers != n || mask.removed.size() != truth.frames * n ||
       filled.frames != truth.frames || filled.markers() != n)
@@ -349,6 +356,10 @@ OcclusionScore ScoreOcclusions(const Trial& truth, const Trial& filled, const Kn
                     std::to_string(filled.frames) + " x " + std::to_string(filled.markers()) + ") and the mask (" +
                     std::to_string(mask.frames) + " x " + std::to_string(mask.markers) +
                     ") must have the same frames x markers");
+  if (!beyond.empty() && beyond.size() != truth.frames * n)
+    throw Error(ErrorKind::kInvalidInput, "the samples beyond the data (" + std::to_string(beyond.size()) +
+                                              ") must be one per frame x marker (" +
+                                              std::to_string(truth.frames * n) + ") or none");
   const double truth_mm = MillimetresPerUnit(truth.units), filled_mm = MillimetresPerUnit(filled.units);
   OcclusionScore out;
   std::array<double, 3> lo, hi;
@@ -376,11 +387,14 @@ OcclusionScore ScoreOcclusions(const Trial& truth, const Trial& filled, const Kn
       if (truth.state[s] == SampleState::kMissing)
         throw Error(ErrorKind::kInvalidInput, "the mask removes marker " + truth.labels[m] + " at frame index " +
                                                   std::to_string(f) + ", which the truth does not have");
+      const bool fillable = supported && (beyond.empty() || !beyond[s]);
       ++out.removed;
       out.removed_supported += supported;
+      out.removed_fillable += fillable;
       if (filled.state[s] == SampleState::kMissing) continue;
       ++out.filled;
       out.filled_supported += supported;
+      out.filled_fillable += fillable;
       double sq = 0.0;
       for (int k = 0; k < 3; ++k) {
         const double d = filled.xyz[s * 3 + k] * filled_mm - truth.xyz[s * 3 + k] * truth_mm;
@@ -421,6 +435,7 @@ OcclusionResult RunOcclusions(const Trial& recording, std::string_view recording
     const MovedOcclusions moved = MoveOcclusions(recording, complete, seed);
     Trial gapped = moved.truth;
     ApplyMask(gapped, moved.mask);
+    const std::vector<std::uint8_t> beyond = BeyondTheData(gapped, FillOptions());  // FillWith's options
     for (const auto& method : options.methods) {
       const TimedFill fill = FillWith(gapped, method, nullptr, progress, done, fills);
       if ((out.cancelled = fill.cancelled)) return out;
@@ -428,7 +443,8 @@ OcclusionResult RunOcclusions(const Trial& recording, std::string_view recording
         out.notes.push_back(std::string(recording_name) + " on " + std::string(trial_name) + ": " + method +
                             " failed and counts as filling nothing: " + fill.refusal);
       out.runs.push_back({std::string(recording_name), std::string(trial_name), method, c, seed, moved.offset,
-                          moved.joined, ScoreOcclusions(moved.truth, fill.filled.trial, moved.mask), fill.seconds});
+                          moved.joined, ScoreOcclusions(moved.truth, fill.filled.trial, moved.mask, beyond),
+                          fill.seconds});
       ++done;
     }
   }
@@ -438,8 +454,8 @@ OcclusionResult RunOcclusions(const Trial& recording, std::string_view recording
 
 OcclusionSummary SummariseOcclusions(const std::vector<const OcclusionRun*>& runs) {
   OcclusionSummary s;
-  double rmse = 0.0, coverage = 0.0, supported = 0.0, seconds = 0.0;
-  std::size_t with_supported = 0;
+  double rmse = 0.0, coverage = 0.0, supported = 0.0, fillable = 0.0, seconds = 0.0;
+  std::size_t with_supported = 0, with_fillable = 0;
   for (const OcclusionRun* r : runs) {
     ++s.fills;
     if (std::isfinite(r->score.rmse_mm)) {
@@ -451,6 +467,10 @@ OcclusionSummary SummariseOcclusions(const std::vector<const OcclusionRun*>& run
       supported += r->score.coverage_supported();
       ++with_supported;
     }
+    if (r->score.removed_fillable) {
+      fillable += r->score.coverage_fillable();
+      ++with_fillable;
+    }
     s.implausible += r->score.implausible;
     s.worst_error_mm = std::max(s.worst_error_mm, r->score.worst_error_mm);
     seconds += r->seconds;
@@ -460,6 +480,7 @@ OcclusionSummary SummariseOcclusions(const std::vector<const OcclusionRun*>& run
   s.mean_rmse_mm = s.fills_with_rmse ? rmse / static_cast<double>(s.fills_with_rmse) : nan;
   s.mean_coverage = s.fills ? coverage / static_cast<double>(s.fills) : nan;
   s.mean_coverage_supported = with_supported ? supported / static_cast<double>(with_supported) : nan;
+  s.mean_coverage_fillable = with_fillable ? fillable / static_cast<double>(with_fillable) : nan;
   s.mean_seconds = s.fills ? seconds / static_cast<double>(s.fills) : nan;
   return s;
 }

@@ -15,13 +15,16 @@ grep -q "^gapfill bench --masks-from: 1 recordings x 1 complete trials x 1 moves
   "$dir/out" || fail "header"
 grep -q "^Real occlusions per method" "$dir/out" || fail "no per-method table"
 grep -q "^Real occlusions per recording x complete trial x method" "$dir/out" || fail "no per-pair table"
-# Method, fills, RMSE, coverage, coverage >= 3, implausible, worst, mean s, max s.
-grep -Eq "^linear +1 +[0-9]+\.[0-9] +[0-9]+\.[0-9] +[0-9]+\.[0-9] +0 +[0-9]+\.[0-9] +[0-9.]+ +[0-9.]+$" "$dir/out" \
+# Method, fills, RMSE, coverage, coverage >= 3, of fillable, implausible, worst, mean s, max s.
+grep -Eq "^linear +1 +[0-9]+\.[0-9] +[0-9]+\.[0-9] +[0-9]+\.[0-9] +[0-9]+\.[0-9] +0 +[0-9]+\.[0-9] +[0-9.]+ +[0-9.]+$" \
+  "$dir/out" \
   || fail "linear's row"
 grep -Eq "^rec\.csv +walk-600-2\.csv +spline +1 " "$dir/out" || fail "per-pair row"
 grep -Eiq "nan|inf" "$dir/out" && fail "non-finite numbers"
 [ "$(grep -c '"recording": "rec.csv", "trial": "walk-600-2.csv"' "$dir/a.json")" -eq 2 ] || fail "JSON runs"
-grep -Eq '"removed": [1-9][0-9]*, "filled": [0-9]+, "removed_supported": [0-9]+' "$dir/a.json" || fail "JSON counts"
+counts='"removed": [1-9][0-9]*, "filled": [0-9]+, "removed_supported": [0-9]+, "filled_supported": [0-9]+, '
+counts+='"removed_fillable": [0-9]+, "filled_fillable": [0-9]+'
+grep -Eq "$counts" "$dir/a.json" || fail "JSON counts"
 
 # The seed reproduces the move (all but the timings); another seed moves the pattern elsewhere.
 run --json "$dir/b.json" >/dev/null 2>&1 || fail "second run"

@@ -391,9 +391,25 @@ TEST(ScoreOcclusions, CountsCoverageImplausibleSamplesAndErrorsExactly) {
   EXPECT_TRUE(std::isinf(n.worst_error_mm));
   EXPECT_DOUBLE_EQ(n.rmse_mm, std::sqrt((1e10 + 301.0 * 301.0) / 2.0));  // over the finite ones
 
+  // Without `beyond`, every supported sample is fillable; with frame 2's C marked beyond the data, only frame 0's
+  // A is, and it was filled.
+  EXPECT_EQ(n.removed_fillable, 2u);
+  EXPECT_EQ(n.filled_fillable, 2u);
+  std::vector<std::uint8_t> beyond(12, 0);
+  beyond[2 * 4 + 2] = 1;
+  beyond[1 * 4 + 1] = 1;  // not a supported frame: no count changes for it
+  const OcclusionScore b = ScoreOcclusions(truth, filled, mask, beyond);
+  EXPECT_EQ(b.removed_supported, 2u);
+  EXPECT_EQ(b.removed_fillable, 1u);
+  EXPECT_EQ(b.filled_fillable, 1u);
+  EXPECT_DOUBLE_EQ(b.coverage_fillable(), 1.0);
+  EXPECT_EQ(b.implausible, n.implausible);  // the other scores do not depend on it
+  EXPECT_THROW(ScoreOcclusions(truth, filled, mask, std::vector<std::uint8_t>(11, 0)), Error);
+
   Trial unfilled = truth;
   ApplyMask(unfilled, mask);
   const OcclusionScore none = ScoreOcclusions(truth, unfilled, mask);
+  EXPECT_TRUE(std::isnan(ScoreOcclusions(truth, unfilled, mask, std::vector<std::uint8_t>(12, 1)).coverage_fillable()));
   EXPECT_EQ(none.filled, 0u);
   EXPECT_EQ(none.coverage(), 0.0);
   EXPECT_TRUE(std::isnan(none.rmse_mm));
@@ -431,9 +447,32 @@ TEST(RunOcclusions, FillsTheMovedOcclusionsWithEveryMethodForEachSeededMove) {
   EXPECT_EQ(s.fills, 2u);
   EXPECT_DOUBLE_EQ(s.mean_rmse_mm, (r.runs[0].score.rmse_mm + r.runs[2].score.rmse_mm) / 2);
   EXPECT_DOUBLE_EQ(s.mean_coverage, (r.runs[0].score.coverage() + r.runs[2].score.coverage()) / 2);
+  EXPECT_DOUBLE_EQ(s.mean_coverage_fillable,
+                   (r.runs[0].score.coverage_fillable() + r.runs[2].score.coverage_fillable()) / 2);
   EXPECT_EQ(s.max_seconds, std::max(r.runs[0].seconds, r.runs[2].seconds));
   EXPECT_EQ(ValidateOcclusionOptions({{}, 1, 0}),
             (std::vector<std::string>{"methods: empty list", "combinations = 0: must be at least 1"}));
+}
+
+TEST(RunOcclusions, CountsAsFillableOnlyTheSamplesTheGuardLetsAFillWrite) {
+  // The recording's T10 is a ghost label, measured on its first 8 frames: the marker that takes its pattern has
+  // 192 samples removed in frames where the others are measured, 168 of them beyond 0.2 s of its own samples,
+  // where nothing ties it to the body. They are supported, not fillable, and no method writes them.
+  Trial recording = Walker(200, 8);
+  synth::AddOcclusionGaps(recording, 8);
+  const std::size_t t10 = 5;
+  ASSERT_EQ(recording.labels[t10], "T10");
+  for (std::size_t f = 8; f < recording.frames; ++f) recording.state[recording.sample(f, t10)] = SampleState::kMissing;
+  OcclusionOptions o;
+  o.methods = {"gomes2021", "rigid"};
+  Progress progress;
+  const OcclusionResult r = RunOcclusions(recording, "rec", Walker(300, 9), "walk", o, progress);
+  ASSERT_EQ(r.runs.size(), 2u);
+  for (const OcclusionRun& run : r.runs) {
+    EXPECT_GE(run.score.removed_supported, run.score.removed_fillable + 168) << run.method;
+    EXPECT_EQ(run.score.filled_fillable, run.score.filled_supported) << run.method;
+    EXPECT_GT(run.score.coverage_fillable(), run.score.coverage_supported()) << run.method;
+  }
 }
 
 }  // namespace

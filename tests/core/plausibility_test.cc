@@ -11,6 +11,7 @@
 #include "fill/plausibility.h"
 #include "gapfill/fill.h"
 #include "gapfill/trial.h"
+#include "walker.h"
 
 namespace gapfill {
 namespace {
@@ -190,6 +191,103 @@ TEST(GuardedFill, AMarkerSeenOnTooFewFramesIsFilledOnlyWithinTheHorizonHoweverSm
   EXPECT_EQ(r.report.samples_filled, 20u);
   EXPECT_NE(r.report.gaps[0].reason.find("on too few frames to know where it belongs"), std::string::npos)
       << r.report.gaps[0].reason;
+}
+
+TEST(BeyondTheData, MarksWhatNoFillMayWriteWhateverItsEstimate) {
+  FillOptions options;  // partnerless_horizon_s = 0.2 (20 frames), dropout_interpolation_s = 0.1 (10 frames)
+  auto marked = [](const std::vector<std::uint8_t>& beyond, std::size_t m, std::size_t first, std::size_t last) {
+    std::size_t n = 0;
+    for (std::size_t f = first; f <= last; ++f) n += beyond[f * kMarkers + m];
+    return n;
+  };
+  {
+    // X's partners all hidden in its gap (only WILD measured): the gap's frames beyond 20 of X's own samples.
+    Trial input = Body();
+    for (std::size_t m : {kX, kA, kB, kC, kD, kF, kG}) Remove(input, m, kGapFirst, kGapLast);
+    const std::vector<std::uint8_t> beyond = BeyondTheData(input, options);
+    ASSERT_EQ(beyond.size(), kFrames * kMarkers);
+    EXPECT_EQ(marked(beyond, kX, kGapFirst, kGapFirst + 19), 0u);
+    EXPECT_EQ(marked(beyond, kX, kGapFirst + 20, kGapLast - 20), kGapLast - kGapFirst + 1 - 40);
+    EXPECT_EQ(marked(beyond, kX, kGapLast - 19, kGapLast), 0u);
+    EXPECT_EQ(marked(beyond, kWild, 0, kFrames - 1), 0u);  // measured throughout
+  }
+  {
+    // One partner back in the gap ties X to the body on every frame.
+    Trial input = Body();
+    for (std::size_t m : {kX, kB, kC, kD, kF, kG}) Remove(input, m, kGapFirst, kGapLast);
+    EXPECT_EQ(marked(BeyondTheData(input, options), kX, 0, kFrames - 1), 0u);
+  }
+  {
+    // A marker seen on six frames (its partners unknown) beyond the horizon, and one never measured: everywhere.
+    Trial input = Body();
+    Remove(input, kX, 6, kFrames - 1);
+    Remove(input, kA, 0, kFrames - 1);
+    const std::vector<std::uint8_t> beyond = BeyondTheData(input, options);
+    EXPECT_EQ(marked(beyond, kX, 6, 25), 0u);
+    EXPECT_EQ(marked(beyond, kX, 26, kFrames - 1), kFrames - 26);
+    EXPECT_EQ(marked(beyond, kA, 0, kFrames - 1), kFrames);
+  }
+  {
+    // Whole-body drop-outs: at the start and a long one inside are marked for every marker; a brief one inside,
+    // which rule 1 interpolates, is not, even where it falls 50 frames into a longer gap of X (the interpolation
+    // joins whatever the guard kept on either side).
+    Trial input = Body();
+    for (std::size_t m = 0; m < kMarkers; ++m) {
+      Remove(input, m, 0, 4);
+      Remove(input, m, 100, 109);
+      Remove(input, m, 200, 211);
+      Remove(input, m, 650, 655);
+    }
+    Remove(input, kX, 600, 699);
+    const std::vector<std::uint8_t> beyond = BeyondTheData(input, options);
+    for (std::size_t m = 0; m < kMarkers; ++m) {
+      EXPECT_EQ(marked(beyond, m, 0, 4), 5u) << m;
+      EXPECT_EQ(marked(beyond, m, 100, 109), 0u) << m;
+      EXPECT_EQ(marked(beyond, m, 200, 211), 12u) << m;
+      EXPECT_EQ(marked(beyond, m, 650, 655), 0u) << m;
+    }
+    EXPECT_EQ(marked(beyond, kX, 600, 699), 0u);  // its partners are measured around the drop-out
+  }
+}
+
+TEST(BeyondTheData, NoMethodWritesASampleItMarks) {
+  // A walker with realistic gaps, a knee hidden for a second while its partners are measured, a marker seen on 8
+  // frames (a ghost label), a brief whole-body drop-out inside the knee's gap and a long one of 30 frames: each
+  // method's guarded output keeps none of the samples BeyondTheData marks, and the knee's gap, which the data
+  // support, is filled (by gomes2021 and auto; rigid finds no donor present throughout it, pattern and pca keep
+  // their own conditions).
+  synth::WalkerOptions w;
+  w.frames = 600;
+  w.seed = 3;
+  Trial input = synth::MakeWalker(w);
+  synth::AddOcclusionGaps(input, w.seed);
+  const std::size_t n = input.markers(), ghost = 1;
+  Remove(input, ghost, 8, w.frames - 1);
+  for (std::size_t m = 0; m < n; ++m) {
+    Remove(input, m, 450, 479);
+    Remove(input, m, 150, 154);  // brief: interpolated, here from the knee's fill around it
+  }
+  std::size_t knee = 0;
+  while (input.labels[knee] != "LKNE") ++knee;
+  Remove(input, knee, 100, 219);
+  const std::vector<std::uint8_t> beyond = BeyondTheData(input, FillOptions{});
+  for (std::size_t f = 100; f <= 219; ++f) EXPECT_FALSE(beyond[f * n + knee]) << f;
+  // The ghost beyond 0.2 s (24 frames at 120 Hz) of its samples but for the brief drop-out, and the long drop-out
+  // (longer than 0.1 s).
+  for (std::size_t f = 8 + 24; f < w.frames; ++f)
+    if (f < 150 || f > 154) EXPECT_TRUE(beyond[f * n + ghost]) << f;
+  for (std::size_t f = 450; f <= 479; ++f)
+    for (std::size_t m = 0; m < n; ++m) EXPECT_TRUE(beyond[f * n + m]) << f << " " << m;
+  for (const MethodInfo& method : Methods()) {
+    FillOptions o;
+    o.method = method.name;
+    const FillResult r = Fill(input, o);
+    std::size_t written = 0;
+    for (std::size_t s = 0; s < beyond.size(); ++s) written += beyond[s] && r.trial.state[s] != SampleState::kMissing;
+    EXPECT_EQ(written, 0u) << method.name;
+    if (method.name == "gomes2021" || method.name == "auto")
+      for (std::size_t f : {152, 160}) EXPECT_EQ(r.trial.state_at(f, knee), SampleState::kFilled) << method.name;
+  }
 }
 
 }  // namespace

@@ -253,8 +253,14 @@ std::vector<std::string> OcclusionColumns(const OcclusionSummary& s) {
   char mean_s[32], max_s[32];
   std::snprintf(mean_s, sizeof mean_s, "%.3f", s.mean_seconds);
   std::snprintf(max_s, sizeof max_s, "%.3f", s.max_seconds);
-  return {std::to_string(s.fills), Millimetres(s.mean_rmse_mm), Percent(s.mean_coverage),
-          Percent(s.mean_coverage_supported), std::to_string(s.implausible), Millimetres(s.worst_error_mm), mean_s,
+  return {std::to_string(s.fills),
+          Millimetres(s.mean_rmse_mm),
+          Percent(s.mean_coverage),
+          Percent(s.mean_coverage_supported),
+          Percent(s.mean_coverage_fillable),
+          std::to_string(s.implausible),
+          Millimetres(s.worst_error_mm),
+          mean_s,
           max_s};
 }
 
@@ -265,8 +271,9 @@ void PrintOcclusions(const OcclusionResult& result, const std::vector<std::strin
               "the truth's box, or not finite\n",
               recordings.size(), trials.size(), options.combinations, options.methods.size(),
               static_cast<unsigned long long>(options.seed), 100.0 * kImplausibleShare);
-  const std::vector<std::string> columns{"Fills",       "RMSE mm",  "Coverage %", "Coverage >=3 %",
-                                         "Implausible", "Worst mm", "Mean s",     "Max s"};
+  const std::vector<std::string> columns{"Fills",         "RMSE mm",     "Coverage %", "Coverage >=3 %",
+                                         "Of fillable %", "Implausible", "Worst mm",   "Mean s",
+                                         "Max s"};
   auto select = [&](auto keep) {
     std::vector<const OcclusionRun*> out;
     for (const OcclusionRun& r : result.runs)
@@ -284,8 +291,9 @@ void PrintOcclusions(const OcclusionResult& result, const std::vector<std::strin
       rows.push_back(row);
     }
     PrintTable("Real occlusions per method: RMSE over the filled removed samples (mean over fills), coverage of the "
-               "removed samples (all; in frames where at least 3 markers are still measured), implausible samples "
-               "(total), worst error, seconds per fill",
+               "removed samples (all; in frames where at least 3 markers are still measured; of those, the ones the "
+               "guard's rules of what the data support let a fill write), implausible samples (total), worst error, "
+               "seconds per fill",
                header, rows);
   }
   {
@@ -323,8 +331,11 @@ std::string OcclusionJson(const OcclusionResult& result, const OcclusionOptions&
                     {"filled", s.filled},
                     {"removed_supported", s.removed_supported},
                     {"filled_supported", s.filled_supported},
+                    {"removed_fillable", s.removed_fillable},
+                    {"filled_fillable", s.filled_fillable},
                     {"coverage", s.coverage()},
                     {"coverage_supported", s.coverage_supported()},
+                    {"coverage_fillable", s.coverage_fillable()},
                     {"implausible", s.implausible},
                     {"rmse_mm", s.rmse_mm},
                     {"worst_error_mm", s.worst_error_mm},

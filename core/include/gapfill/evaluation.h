@@ -158,6 +158,11 @@ struct OcclusionScore {
   // Removed samples in frames where at least 3 markers are still measured (so a rigid or pose estimate is
   // supported), and how many of them were filled.
   std::size_t removed_supported = 0, filled_supported = 0;
+  // Of those, the ones the guard's information rules let some fill write (the rest: a marker never measured in
+  // the gapped trial, one measured on too few frames to know its partners, or a frame where none of its partners
+  // is measured, beyond the horizon of its own samples; docs/algorithm.md, "What the data support", rules 1 and
+  // 4), and how many of them were filled: the ceiling no method can pass, and how near a fill comes to it.
+  std::size_t removed_fillable = 0, filled_fillable = 0;
   // Filled samples that are not finite or lie farther from the truth than kImplausibleShare of the diagonal of
   // the box spanned by every measured sample of the truth: a sample no user could accept.
   std::size_t implausible = 0;
@@ -167,12 +172,17 @@ struct OcclusionScore {
   double diagonal_mm = 0.0;     // the truth's box diagonal
   double coverage() const;            // filled / removed
   double coverage_supported() const;  // filled_supported / removed_supported; NaN when removed_supported is 0
+  double coverage_fillable() const;   // filled_fillable / removed_fillable; NaN when removed_fillable is 0
 };
 constexpr double kImplausibleShare = 0.10;
 
-// Scores `filled` against `truth` over mask.removed (units of either converted to mm). Throws Error(kInvalidInput)
-// when the trials or the mask differ in frames or markers, or the mask removes a sample the truth lacks.
-OcclusionScore ScoreOcclusions(const Trial& truth, const Trial& filled, const KnockoutMask& mask);
+// Scores `filled` against `truth` over mask.removed (units of either converted to mm). `beyond` (frames × markers,
+// 1 where no fill may write the sample: the guard's BeyondTheData of the gapped trial, which RunOcclusions
+// passes) takes samples out of the fillable counts; empty, every supported sample counts as fillable. Throws
+// Error(kInvalidInput) when the trials or the mask differ in frames or markers, `beyond` is neither empty nor of
+// that size, or the mask removes a sample the truth lacks.
+OcclusionScore ScoreOcclusions(const Trial& truth, const Trial& filled, const KnockoutMask& mask,
+                               const std::vector<std::uint8_t>& beyond = {});
 
 struct OcclusionOptions {
   std::vector<std::string> methods;  // registered names, in table order
@@ -210,6 +220,7 @@ struct OcclusionSummary {
   double mean_rmse_mm = 0.0;                // NaN when no fill filled anything
   double mean_coverage = 0.0;
   double mean_coverage_supported = 0.0;     // over the fills whose masks leave supported frames; NaN if none
+  double mean_coverage_fillable = 0.0;      // over the fills whose masks leave fillable samples; NaN if none
   std::size_t implausible = 0;
   double worst_error_mm = 0.0;
   double mean_seconds = 0.0, max_seconds = 0.0;

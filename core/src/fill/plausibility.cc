@@ -115,6 +115,53 @@ Eigen::Vector3d Hermite(const Eigen::Vector3d& p0, const Eigen::Vector3d& m0, co
   return (2 * t3 - 3 * t2 + 1) * p0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * p1 + (t3 - t2) * m1;
 }
 
+// The frames the partners' statistics read: every one, or at most kStatisticsFrames evenly spread.
+std::vector<std::size_t> StatisticsFrames(std::size_t frames) {
+  std::vector<std::size_t> out;
+  const std::size_t stride = std::max<std::size_t>(1, (frames + kStatisticsFrames - 1) / kStatisticsFrames);
+  for (std::size_t f = 0; f < frames; f += stride) out.push_back(f);
+  return out;
+}
+
+// The whole-body drop-outs, [first, last] each: runs of frames where no marker is measured.
+std::vector<std::pair<std::size_t, std::size_t>> Dropouts(const Trial& t) {
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  auto any = [&](std::size_t f) {
+    for (std::size_t m = 0; m < t.markers(); ++m)
+      if (Present(t, f, m)) return true;
+    return false;
+  };
+  for (std::size_t a = 0; a < t.frames;) {
+    if (any(a)) {
+      ++a;
+      continue;
+    }
+    std::size_t b = a;
+    while (b + 1 < t.frames && !any(b + 1)) ++b;
+    out.emplace_back(a, b);
+    a = b + 1;
+  }
+  return out;
+}
+
+// Why rule 1 removes the frames of a drop-out [a, b]. A brief one inside the trial is kDropoutOneSided: step 4
+// then interpolates it wherever the marker has samples on both sides, so only that code leaves room for a sample.
+LeftCode DropoutCode(std::size_t a, std::size_t b, std::size_t frames, std::size_t brief) {
+  return a == 0 || b + 1 == frames ? LeftCode::kDropoutAtEnd
+         : b - a + 1 > brief       ? LeftCode::kDropoutLong
+                                   : LeftCode::kDropoutOneSided;
+}
+
+// Rule 4: whether a sample at frame f of gap g is tied to the body, by a partner measured in its frame or by the
+// marker's own samples within `alone` frames.
+bool TiedToBody(const Trial& input, const std::vector<Partner>& partners, const Gap& g, std::size_t f,
+                std::size_t alone) {
+  if (FramesToOwnSamples(g, f, input.frames) <= alone) return true;
+  for (const Partner& q : partners)
+    if (Present(input, f, q.marker)) return true;
+  return false;
+}
+
 }  // namespace
 
 double SigmaLimitMm(const Trial& input) {
@@ -195,8 +242,7 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
   if (frames == 0 || n == 0) return;
   const double eps = options.measurement_error_mm / MillimetresPerUnit(input.units);
 
-  // What the measured samples say: frames with any measured marker, the volume, each marker's fastest speed.
-  std::vector<std::uint8_t> any_measured(frames, 0);
+  // What the measured samples say: the volume, each marker's fastest speed.
   Eigen::Vector3d lo, hi;
   MeasuredBox(input, lo, hi);
   std::vector<double> max_step(n, 0.0);  // the largest displacement between consecutive measured samples
@@ -204,7 +250,6 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
   for (std::size_t f = 0; f < frames; ++f)
     for (std::size_t m = 0; m < n; ++m) {
       if (!Present(input, f, m)) continue;
-      any_measured[f] = 1;
       const Eigen::Vector3d p = At(input, f, m);
       if (f > 0 && Present(input, f - 1, m)) {
         max_step[m] = std::max(max_step[m], (p - At(input, f - 1, m)).norm());
@@ -225,28 +270,13 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
     typical_step = steps[steps.size() / 2];
   }
 
-  std::vector<std::size_t> stat_frames;
-  const std::size_t stride = std::max<std::size_t>(1, (frames + kStatisticsFrames - 1) / kStatisticsFrames);
-  for (std::size_t f = 0; f < frames; f += stride) stat_frames.push_back(f);
+  const std::vector<std::size_t> stat_frames = StatisticsFrames(frames);
 
-  // The whole-body drop-outs, [first, last] each: runs of frames where nothing is measured.
-  std::vector<std::pair<std::size_t, std::size_t>> dropouts;
-  for (std::size_t a = 0; a < frames;) {
-    if (any_measured[a]) {
-      ++a;
-      continue;
-    }
-    std::size_t b = a;
-    while (b + 1 < frames && !any_measured[b + 1]) ++b;
-    dropouts.emplace_back(a, b);
-    a = b + 1;
-  }
-  // Whatever a method wrote in them goes (a brief drop-out is interpolated in 4).
+  // The whole-body drop-outs: whatever a method wrote in them goes (a brief one is interpolated in 4).
+  const std::vector<std::pair<std::size_t, std::size_t>> dropouts = Dropouts(input);
   const std::size_t brief = FramesIn(options.dropout_interpolation_s, input.rate);
   for (const auto& [a, b] : dropouts) {
-    const LeftCode code = a == 0 || b + 1 == frames ? LeftCode::kDropoutAtEnd
-                          : b - a + 1 > brief        ? LeftCode::kDropoutLong
-                                                     : LeftCode::kDropoutOneSided;
+    const LeftCode code = DropoutCode(a, b, frames, brief);
     for (std::size_t f = a; f <= b; ++f)
       for (std::size_t m = 0; m < n; ++m) Remove(out, f, m, code, codes);
   }
@@ -297,7 +327,6 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
         const double wide = (kGrossTolerances - 1.0) * q.tol;
         gross = gross || d < q.lo - wide || d > q.hi + wide;
       }
-      const std::size_t own = FramesToOwnSamples(g, f, frames);
       // Fewer than kPinningPartners measured leave a sphere or a circle of positions that passes their distances;
       // there the method's own σ must vouch for the sample. NaN (no estimate) passes; an infinite σ does not.
       const double sigma = sigmas ? (*sigmas)[f - g.first] : std::numeric_limits<double>::quiet_NaN();
@@ -305,7 +334,7 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
         Remove(out, f, m, LeftCode::kSigma, codes);
         continue;
       }
-      if (checked == 0 && own > alone)
+      if (!TiedToBody(input, partners, g, f, alone))
         Remove(out, f, m, partners.empty() ? LeftCode::kNoPartnerKnown : LeftCode::kNoPartner, codes);
       else if (checked > 0 && (gross || 2 * outside > checked)) Remove(out, f, m, LeftCode::kPartnerDistance, codes);
     }
@@ -374,6 +403,34 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
       }
     }
   }
+}
+
+std::vector<std::uint8_t> BeyondTheData(const Trial& input, const FillOptions& options) {
+  const std::size_t frames = input.frames, n = input.markers();
+  std::vector<std::uint8_t> out(frames * n, 0);
+  std::vector<std::uint8_t> brief_dropout(frames, 0);  // step 4 may interpolate there, whatever rule 4 says
+  const std::size_t brief = FramesIn(options.dropout_interpolation_s, input.rate);
+  for (const auto& [a, b] : Dropouts(input)) {
+    const bool interpolated = DropoutCode(a, b, frames, brief) == LeftCode::kDropoutOneSided;
+    for (std::size_t f = a; f <= b; ++f) {
+      brief_dropout[f] = interpolated;
+      for (std::size_t m = 0; m < n && !interpolated; ++m) out[f * n + m] = 1;
+    }
+  }
+  const std::vector<std::size_t> stat_frames = StatisticsFrames(frames);
+  const std::size_t alone = FramesIn(options.partnerless_horizon_s, input.rate);
+  std::vector<std::vector<Partner>> partners_of(n);
+  std::vector<std::uint8_t> has_partners(n, 0);
+  for (const Gap& g : FindGaps(input)) {
+    const std::size_t m = g.marker;
+    if (!has_partners[m]) {
+      partners_of[m] = SteadiestPartners(input, m, stat_frames);
+      has_partners[m] = 1;
+    }
+    for (std::size_t f = g.first; f <= g.last; ++f)
+      if (!brief_dropout[f] && !TiedToBody(input, partners_of[m], g, f, alone)) out[f * n + m] = 1;
+  }
+  return out;
 }
 
 }  // namespace gapfill

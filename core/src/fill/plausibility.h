@@ -61,6 +61,15 @@ std::size_t FramesToOwnSamples(const Gap& g, std::size_t f, std::size_t frames);
 // diagonal); infinite when nothing is measured.
 double SigmaLimitMm(const Trial& input);
 
+// The missing samples of `input` that these rules let no method write, whatever it estimates: 1 for each sample
+// (frames × markers) in a whole-body drop-out at the trial's start or end or longer than dropout_interpolation_s,
+// and, outside the brief drop-outs (which the interpolation may fill from the samples kept around them), for each
+// sample of a frame where none of its marker's steadiest partners is measured that lies farther than
+// partnerless_horizon_s from the marker's own samples (every sample, beyond that horizon, of a marker never
+// measured or measured with the others on too few frames to know its partners); 0 elsewhere, measured samples
+// included. What the other rules remove depends on the estimate, so a method may still leave a sample marked 0.
+std::vector<std::uint8_t> BeyondTheData(const Trial& input, const FillOptions& options);
+
 // The reason text of a code (kMethod has none: the method's reason is used).
 std::string LeftCodeText(LeftCode code, const FillOptions& options);
 
