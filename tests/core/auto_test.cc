@@ -106,14 +106,8 @@ TEST(AutoFill, ALoneCandidatesOwnSigmaVouchesOnlyWhileTwoSigmaStaysWithinAgreeme
     for (int k = 0; k < 3; ++k) t.at(f, 0)[k] += slide * along[k];
   }
   testing::RemoveSamples(t, 0, 220, 299);
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-  for (std::size_t f = 0; f < t.frames; ++f)
-    for (std::size_t m = 0; m < t.markers(); ++m)
-      if (t.present(f, m)) {
-        lo = lo.cwiseMin(Eigen::Vector3d(t.at(f, m)[0], t.at(f, m)[1], t.at(f, m)[2]));
-        hi = hi.cwiseMax(Eigen::Vector3d(t.at(f, m)[0], t.at(f, m)[1], t.at(f, m)[2]));
-      }
-  const double limit_mm = std::min(0.05 * (hi - lo).norm(), 50.0);  // 2σ within 100 mm, and within the margin
+  // 2σ within 100 mm, and within the margin of 10 % of the measured volume's diagonal.
+  const double limit_mm = std::min(0.05 * testing::MeasuredDiagonalMm(t), 50.0);
   FillOptions rigid;
   rigid.method = "rigid";
   const std::vector<double> sigma = Fill(t, rigid).report.gaps[0].sigma_mm;  // what rigid says of itself

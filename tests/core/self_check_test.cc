@@ -40,18 +40,8 @@ Trial Swing(bool more_partners = false) {
   return t;
 }
 
-// The box of the measured samples and its diagonal: the bound is 5 % of it (2σ within 10 %).
-double SigmaLimit(const Trial& t) {
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-  for (std::size_t f = 0; f < t.frames; ++f)
-    for (std::size_t m = 0; m < t.markers(); ++m)
-      if (t.present(f, m)) {
-        const Eigen::Vector3d p(t.at(f, m)[0], t.at(f, m)[1], t.at(f, m)[2]);
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-      }
-  return 0.05 * (hi - lo).norm();
-}
+// The bound: 5 % of the measured volume's diagonal (2σ within 10 %).
+double SigmaLimit(const Trial& t) { return 0.05 * testing::MeasuredDiagonalMm(t); }
 
 class SelfCheck : public ::testing::TestWithParam<std::string> {
  protected:

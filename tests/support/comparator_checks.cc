@@ -39,6 +39,23 @@ double MaxErrorMm(const Trial& truth, const Trial& filled, std::size_t marker, s
   return worst;
 }
 
+double MeasuredDiagonalMm(const Trial& t) {
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = std::numeric_limits<double>::infinity();
+    hi[k] = -lo[k];
+  }
+  for (std::size_t f = 0; f < t.frames; ++f)
+    for (std::size_t m = 0; m < t.markers(); ++m)
+      if (t.present(f, m))
+        for (int k = 0; k < 3; ++k) {
+          lo[k] = std::min(lo[k], t.at(f, m)[k]);
+          hi[k] = std::max(hi[k], t.at(f, m)[k]);
+        }
+  if (!(lo[0] <= hi[0])) return 0.0;
+  return MillimetresPerUnit(t.units) * std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+}
+
 Trial LowRankTrial(std::size_t frames, std::size_t markers, std::size_t components, std::uint64_t seed) {
   std::vector<std::string> labels;
   for (std::size_t m = 0; m < markers; ++m) labels.push_back("L" + std::to_string(m + 1));

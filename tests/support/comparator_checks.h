@@ -20,6 +20,10 @@ namespace gapfill::testing {
 // of those samples is not kFilled in `filled`.
 double MaxErrorMm(const Trial& truth, const Trial& filled, std::size_t marker, std::size_t first, std::size_t last);
 
+// The diagonal, in mm, of the box of every measured sample of `t` (0 when nothing is measured): the guard's volume,
+// computed here on its own so that tests of the bounds derived from it do not read them from the code they test.
+double MeasuredDiagonalMm(const Trial& t);
+
 // Root mean square error over every sample of `gaps` (filled or not), in the trial's units.
 double RmseOverGaps(const Trial& filled, const Trial& truth, const std::vector<Gap>& gaps);
 
