@@ -133,5 +133,43 @@ TEST(RigidFill, EstimatesItsErrorFromHowWellTheRigidModelHoldsWhereTheMarkerIsMe
   EXPECT_GT(sigma.back(), 20.0);
 }
 
+TEST(RigidFill, ItsErrorGrowsWhereTheDonorsCarryTheMarkerFartherThanOnAnyFrameChecked) {
+  // The body keeps still (0.3 mm of measurement jitter) while M1 is measured, frames 0-219, and moves while it is
+  // missing, 220-299, with M1 sliding 120 mm against its donors. On the frames checked the rigid model misses by
+  // the jitter alone: said of the gap, that would claim a fraction of a millimetre where the fill is off by
+  // more than 100 mm. Carried hundreds of millimetres farther than on any frame checked, the model has not been
+  // checked that far, and σ grows with that reach.
+  const Trial moving = testing::RigidClusterTrial(300, 5);
+  Trial t = moving;
+  const Eigen::Vector3d along = Eigen::Vector3d(1.0, -0.5, 0.3).normalized();
+  for (std::size_t f = 0; f < t.frames; ++f)
+    for (std::size_t m = 0; m < t.markers(); ++m) {
+      const std::size_t from = std::max<std::size_t>(f, 219);  // still until frame 219, then as the cluster moves
+      for (int k = 0; k < 3; ++k) {
+        t.at(f, m)[k] = moving.at(from, m)[k];
+        if (f < 219) t.at(f, m)[k] += 0.3 * std::sin(1.7 * static_cast<double>(f) + 2.3 * static_cast<double>(m + k));
+      }
+      const double slide = m == 0 && f > 219 ? 120.0 * std::sin(M_PI * static_cast<double>(f - 219) / 160.0) : 0.0;
+      for (int k = 0; k < 3; ++k) t.at(f, m)[k] += slide * along[k];
+    }
+  const Trial truth = t;
+  testing::RemoveSamples(t, 0, 220, 299);
+  const FillResult r = Fill(t, Rigid());
+  const std::vector<double>& sigma = r.report.gaps[0].sigma_mm;
+  ASSERT_EQ(sigma.size(), 80u);
+  std::size_t filled = 0, within = 0;
+  double worst = 0.0;
+  for (std::size_t f = 220; f <= 299; ++f) {
+    if (r.trial.state_at(f, 0) != SampleState::kFilled) continue;  // left by the guard's rule 6: σ said so
+    const double e = testing::MaxErrorMm(truth, r.trial, 0, f, f);
+    ++filled;
+    within += e <= 2.0 * sigma[f - 220];
+    worst = std::max(worst, e);
+  }
+  EXPECT_GE(filled, 60u);
+  EXPECT_GE(within, filled - filled / 20) << "of " << filled << " samples within 2σ of the truth";
+  EXPECT_GT(worst, 100.0);  // the fill is far off, and σ says so
+}
+
 }  // namespace
 }  // namespace gapfill

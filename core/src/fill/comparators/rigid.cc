@@ -18,9 +18,11 @@
 //  - σ_lag, how far the model drifts over time: the target carried from the anchor x by the donors' motion to the
 //    frames at lag 1, 2, … on the side of x away from the gap, where the target is measured, misses it by some
 //    error; σ_lag(f) is the root mean square of those errors over the lags in [L/2, L], L = |f − x|. Beyond the
-//    last lag checked it grows in proportion to L (a limb turning about its donors drifts with time); where no lag
-//    could be checked at all (the marker and its donors are never measured together on that side), σ is σ_fit
-//    alone.
+//    last lag checked it grows in proportion to L (a limb turning about its donors drifts with time). Where the
+//    donors carry the target at f farther from its anchor position than on any frame checked (by D(f) against at
+//    most D_max), the model was never checked that far, and σ_lag grows by D(f) / D_max (D_max at least ε): a
+//    measured side where the body kept still says nothing of the model once it moves. Where no lag could be
+//    checked at all (the marker and its donors are never measured together on that side), σ is σ_fit alone.
 //  - σ_fit, how well the donors still form the anchor's shape at f: the root mean square of their residuals
 //    after the fit, times 1 + (the target's distance from the donors' centroid) / (the donors' spread), the lever
 //    through which a rotation error reaches the target.
@@ -84,9 +86,18 @@ class Carrier {
     return {motion.Apply(target_at_x_), std::sqrt(sq / static_cast<double>(at_x_.rows())) * lever_ * mm_};
   }
 
+  // How far the donors' motion carries the target from where it was at the anchor (mm).
+  double Displacement(const Eigen::Vector3d& carried) const { return (carried - target_at_x_).norm() * mm_; }
+
   // σ_lag for lags 0..max_lag (index = lag; [0] unused), checked on the frames x + outward·lag (outward −1 or +1,
-  // away from the gap); NaN everywhere when no lag could be checked.
-  std::vector<double> LagSigma(std::size_t target, std::size_t x, int outward, std::size_t max_lag) const {
+  // away from the gap), NaN everywhere when no lag could be checked; and the farthest the donors' motion carried
+  // the target from its anchor position on any frame checked (mm; 0 when none was).
+  struct LagCheck {
+    std::vector<double> sigma_mm;
+    double farthest_mm = 0.0;
+  };
+  LagCheck LagSigma(std::size_t target, std::size_t x, int outward, std::size_t max_lag) const {
+    LagCheck out{std::vector<double>(max_lag + 1, kNaN)};
     std::vector<double> sq(max_lag + 1, 0.0), n(max_lag + 1, 0.0);  // prefix sums over the lags
     for (std::size_t lag = 1; lag <= max_lag; ++lag) {
       sq[lag] = sq[lag - 1];
@@ -97,21 +108,21 @@ class Carrier {
       bool all = trial_.present(fy, target);
       for (std::size_t k = 0; k < donors_.size() && all; ++k) all = trial_.present(fy, donors_[k]);
       if (!all) continue;
-      const Eigen::Vector3d miss =
-          Carry(DonorPositions(trial_, donors_, fy)).position - comparators::Position(trial_, fy, target);
+      const Eigen::Vector3d carried = Carry(DonorPositions(trial_, donors_, fy)).position;
+      const Eigen::Vector3d miss = carried - comparators::Position(trial_, fy, target);
       sq[lag] += miss.squaredNorm() * mm_ * mm_;
       n[lag] += 1.0;
+      out.farthest_mm = std::max(out.farthest_mm, Displacement(carried));
     }
-    std::vector<double> out(max_lag + 1, kNaN);
     std::size_t last = 0;  // the longest lag checked so far
     for (std::size_t lag = 1; lag <= max_lag; ++lag) {
       const std::size_t from = (lag + 1) / 2;
       const double count = n[lag] - n[from - 1];
       if (count > 0) {
-        out[lag] = std::sqrt((sq[lag] - sq[from - 1]) / count);
+        out.sigma_mm[lag] = std::sqrt((sq[lag] - sq[from - 1]) / count);
         last = lag;
       } else if (last) {
-        out[lag] = out[last] * static_cast<double>(lag) / static_cast<double>(last);
+        out.sigma_mm[lag] = out.sigma_mm[last] * static_cast<double>(lag) / static_cast<double>(last);
       }
     }
     return out;
@@ -165,10 +176,17 @@ void FillRigid(Trial& trial, MethodContext& ctx) {
     // The longest lag from an anchor to a frame of the gap (an anchor need not be next to the gap: a donor may be
     // missing there).
     const std::size_t reach = before && after ? *after - *before : before ? g.last - *before : *after - g.first;
-    const std::vector<double> lag_before = before ? from_before->LagSigma(g.marker, *before, -1, reach)
-                                                  : std::vector<double>();
-    const std::vector<double> lag_after = after ? from_after->LagSigma(g.marker, *after, +1, reach)
-                                                : std::vector<double>();
+    const Carrier::LagCheck lag_before = before ? from_before->LagSigma(g.marker, *before, -1, reach)
+                                                : Carrier::LagCheck();
+    const Carrier::LagCheck lag_after = after ? from_after->LagSigma(g.marker, *after, +1, reach)
+                                              : Carrier::LagCheck();
+    // σ_lag at a lag, grown by how much farther the donors carry the target at f than on any frame checked (a
+    // measured side where the body kept still says nothing of the model once it moves).
+    auto lag_sigma = [&](const Carrier::LagCheck& check, std::size_t lag, const Carrier& from,
+                         const Eigen::Vector3d& carried) {
+      const double seen = std::max(check.farthest_mm, ctx.options.measurement_error_mm);
+      return check.sigma_mm[lag] * std::max(1.0, from.Displacement(carried) / seen);
+    };
     std::vector<double>& sigma = ctx.sigma_mm[i];
     sigma.assign(g.length(), kNaN);
     for (std::size_t f = g.first; f <= g.last; ++f) {
@@ -178,14 +196,16 @@ void FillRigid(Trial& trial, MethodContext& ctx) {
         const double s = static_cast<double>(f - *before) / static_cast<double>(*after - *before);
         const Carrier::Estimate a = from_before->Carry(now), b = from_after->Carry(now);
         fills.Add(f, g.marker, (1.0 - s) * a.position + s * b.position);
-        const double la = lag_before[f - *before], lb = lag_after[*after - f];
+        const double la = lag_sigma(lag_before, f - *before, *from_before, a.position),
+                     lb = lag_sigma(lag_after, *after - f, *from_after, b.position);
         const double lag = std::isfinite(la) && std::isfinite(lb) ? (1.0 - s) * la + s * lb
                                                                   : std::isfinite(la) ? la : lb;
         sigma_f = std::hypot(std::isfinite(lag) ? lag : 0.0, (1.0 - s) * a.fit_sigma_mm + s * b.fit_sigma_mm);
       } else {
         const Carrier::Estimate e = (before ? from_before : from_after)->Carry(now);
         fills.Add(f, g.marker, e.position);
-        const double lag = before ? lag_before[f - *before] : lag_after[*after - f];
+        const double lag = before ? lag_sigma(lag_before, f - *before, *from_before, e.position)
+                                  : lag_sigma(lag_after, *after - f, *from_after, e.position);
         sigma_f = std::hypot(std::isfinite(lag) ? lag : 0.0, e.fit_sigma_mm);
       }
     }
