@@ -133,15 +133,22 @@ TEST(RigidFill, EstimatesItsErrorFromHowWellTheRigidModelHoldsWhereTheMarkerIsMe
   EXPECT_GT(sigma.back(), 20.0);
 }
 
-TEST(RigidFill, ItsErrorGrowsWhereTheDonorsCarryTheMarkerFartherThanOnAnyFrameChecked) {
-  // The body keeps still (0.3 mm of measurement jitter) while M1 is measured, frames 0-219, and moves while it is
-  // missing, 220-299, with M1 sliding 120 mm against its donors. On the frames checked the rigid model misses by
-  // the jitter alone: said of the gap, that would claim a fraction of a millimetre where the fill is off by
-  // more than 100 mm. Carried hundreds of millimetres farther than on any frame checked, the model has not been
-  // checked that far, and σ grows with that reach.
+TEST(RigidFill, ItsErrorGrowsWhereTheDonorsTurnFartherThanOnAnyFrameChecked) {
+  // The body keeps still (0.3 mm of measurement jitter) while M1 is measured, frames 0-219; while it is missing,
+  // 220-299, the cluster turns and M1, on another segment, follows its donors' centroid without turning. On the
+  // frames checked the rigid model misses by the jitter alone: said of the gap, that would claim a fraction of a
+  // millimetre where the fill swings M1 about its donors by up to 100 mm. The donors turned farther than on any
+  // frame checked, so the model has not been checked that far, and σ grows with the swing.
   const Trial moving = testing::RigidClusterTrial(300, 5);
   Trial t = moving;
-  const Eigen::Vector3d along = Eigen::Vector3d(1.0, -0.5, 0.3).normalized();
+  auto centroid = [&](std::size_t f) {  // of the donors, M2-M5
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (std::size_t m = 1; m < 5; ++m)
+      c += Eigen::Vector3d(moving.at(f, m)[0], moving.at(f, m)[1], moving.at(f, m)[2]);
+    return Eigen::Vector3d(c / 4.0);
+  };
+  const Eigen::Vector3d arm = Eigen::Vector3d(moving.at(219, 0)[0], moving.at(219, 0)[1], moving.at(219, 0)[2]) -
+                              centroid(219);
   for (std::size_t f = 0; f < t.frames; ++f)
     for (std::size_t m = 0; m < t.markers(); ++m) {
       const std::size_t from = std::max<std::size_t>(f, 219);  // still until frame 219, then as the cluster moves
@@ -149,8 +156,8 @@ TEST(RigidFill, ItsErrorGrowsWhereTheDonorsCarryTheMarkerFartherThanOnAnyFrameCh
         t.at(f, m)[k] = moving.at(from, m)[k];
         if (f < 219) t.at(f, m)[k] += 0.3 * std::sin(1.7 * static_cast<double>(f) + 2.3 * static_cast<double>(m + k));
       }
-      const double slide = m == 0 && f > 219 ? 120.0 * std::sin(M_PI * static_cast<double>(f - 219) / 160.0) : 0.0;
-      for (int k = 0; k < 3; ++k) t.at(f, m)[k] += slide * along[k];
+      if (m == 0 && f > 219)
+        for (int k = 0; k < 3; ++k) t.at(f, 0)[k] = centroid(f)[k] + arm[k];
     }
   const Trial truth = t;
   testing::RemoveSamples(t, 0, 220, 299);
@@ -168,7 +175,7 @@ TEST(RigidFill, ItsErrorGrowsWhereTheDonorsCarryTheMarkerFartherThanOnAnyFrameCh
   }
   EXPECT_GE(filled, 60u);
   EXPECT_GE(within, filled - filled / 20) << "of " << filled << " samples within 2σ of the truth";
-  EXPECT_GT(worst, 100.0);  // the fill is far off, and σ says so
+  EXPECT_GT(worst, 50.0);  // the fill is far off, and σ says so
 }
 
 }  // namespace

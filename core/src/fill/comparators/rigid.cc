@@ -19,10 +19,12 @@
 //    frames at lag 1, 2, … on the side of x away from the gap, where the target is measured, misses it by some
 //    error; σ_lag(f) is the root mean square of those errors over the lags in [L/2, L], L = |f − x|. Beyond the
 //    last lag checked it grows in proportion to L (a limb turning about its donors drifts with time). Where the
-//    donors carry the target at f farther from its anchor position than on any frame checked (by D(f) against at
-//    most D_max), the model was never checked that far, and σ_lag grows by D(f) / D_max (D_max at least ε): a
-//    measured side where the body kept still says nothing of the model once it moves. Where no lag could be
-//    checked at all (the marker and its donors are never measured together on that side), σ is σ_fit alone.
+//    donors' turn since the anchor swings the target about them farther at f than on any frame checked (by
+//    S(f) = |(R(f) − I)·(p(x) − c(x))|, c the donors' centroid, against at most S_max), the model was never
+//    checked that far, and σ_lag grows by S(f) / S_max (S_max at least ε): a measured side where the body kept
+//    still says nothing of the model once it turns. (A translation of the whole body tests no rigid link, so it
+//    does not count.) Where no lag could be checked at all (the marker and its donors are never measured together
+//    on that side), σ is σ_fit alone.
 //  - σ_fit, how well the donors still form the anchor's shape at f: the root mean square of their residuals
 //    after the fit, times 1 + (the target's distance from the donors' centroid) / (the donors' spread), the lever
 //    through which a rotation error reaches the target.
@@ -70,28 +72,31 @@ class Carrier {
       : trial_(trial), donors_(donors), at_x_(at_x),
         target_at_x_(comparators::Position(trial, x, target)), mm_(MillimetresPerUnit(trial.units)) {
     const Eigen::RowVector3d c = at_x_.colwise().mean();
+    arm_ = target_at_x_ - c.transpose();
     const double spread = std::sqrt((at_x_.rowwise() - c).rowwise().squaredNorm().mean());
-    lever_ = 1.0 + (target_at_x_ - c.transpose()).norm() / spread;  // spread > 0: the donors are not on a line
+    lever_ = 1.0 + arm_.norm() / spread;  // spread > 0: the donors are not on a line
   }
 
+  // The carried position; σ_fit; and how far the donors' turn since the anchor swings the target about them,
+  // |(R − I)·(target − donors' centroid at the anchor)| (mm): the motion a rigid link has to hold through, which
+  // a translation of the whole body does not test.
   struct Estimate {
     Eigen::Vector3d position;
     double fit_sigma_mm;
+    double swing_mm;
   };
   Estimate Carry(const Eigen::MatrixX3d& donors_now) const {
     const comparators::RigidMotion motion = comparators::FitRigidMotion(at_x_, donors_now);
     double sq = 0.0;
     for (Eigen::Index k = 0; k < at_x_.rows(); ++k)
       sq += (motion.Apply(at_x_.row(k).transpose()) - donors_now.row(k).transpose()).squaredNorm();
-    return {motion.Apply(target_at_x_), std::sqrt(sq / static_cast<double>(at_x_.rows())) * lever_ * mm_};
+    return {motion.Apply(target_at_x_), std::sqrt(sq / static_cast<double>(at_x_.rows())) * lever_ * mm_,
+            (motion.rotation * arm_ - arm_).norm() * mm_};
   }
 
-  // How far the donors' motion carries the target from where it was at the anchor (mm).
-  double Displacement(const Eigen::Vector3d& carried) const { return (carried - target_at_x_).norm() * mm_; }
-
   // σ_lag for lags 0..max_lag (index = lag; [0] unused), checked on the frames x + outward·lag (outward −1 or +1,
-  // away from the gap), NaN everywhere when no lag could be checked; and the farthest the donors' motion carried
-  // the target from its anchor position on any frame checked (mm; 0 when none was).
+  // away from the gap), NaN everywhere when no lag could be checked; and the farthest the donors' turn swung the
+  // target about them on any frame checked (S_max, mm; 0 when none was).
   struct LagCheck {
     std::vector<double> sigma_mm;
     double farthest_mm = 0.0;
@@ -108,11 +113,11 @@ class Carrier {
       bool all = trial_.present(fy, target);
       for (std::size_t k = 0; k < donors_.size() && all; ++k) all = trial_.present(fy, donors_[k]);
       if (!all) continue;
-      const Eigen::Vector3d carried = Carry(DonorPositions(trial_, donors_, fy)).position;
-      const Eigen::Vector3d miss = carried - comparators::Position(trial_, fy, target);
+      const Estimate carried = Carry(DonorPositions(trial_, donors_, fy));
+      const Eigen::Vector3d miss = carried.position - comparators::Position(trial_, fy, target);
       sq[lag] += miss.squaredNorm() * mm_ * mm_;
       n[lag] += 1.0;
-      out.farthest_mm = std::max(out.farthest_mm, Displacement(carried));
+      out.farthest_mm = std::max(out.farthest_mm, carried.swing_mm);
     }
     std::size_t last = 0;  // the longest lag checked so far
     for (std::size_t lag = 1; lag <= max_lag; ++lag) {
@@ -133,6 +138,7 @@ class Carrier {
   const std::vector<std::size_t>& donors_;
   Eigen::MatrixX3d at_x_;
   Eigen::Vector3d target_at_x_;
+  Eigen::Vector3d arm_;  // the target from the donors' centroid at the anchor
   double mm_;
   double lever_ = 1.0;
 };
@@ -180,12 +186,11 @@ void FillRigid(Trial& trial, MethodContext& ctx) {
                                                 : Carrier::LagCheck();
     const Carrier::LagCheck lag_after = after ? from_after->LagSigma(g.marker, *after, +1, reach)
                                               : Carrier::LagCheck();
-    // σ_lag at a lag, grown by how much farther the donors carry the target at f than on any frame checked (a
-    // measured side where the body kept still says nothing of the model once it moves).
-    auto lag_sigma = [&](const Carrier::LagCheck& check, std::size_t lag, const Carrier& from,
-                         const Eigen::Vector3d& carried) {
+    // σ_lag at a lag, grown by how much farther the donors' turn swings the target at f than on any frame checked
+    // (the header's S(f) / S_max).
+    auto lag_sigma = [&](const Carrier::LagCheck& check, std::size_t lag, const Carrier::Estimate& e) {
       const double seen = std::max(check.farthest_mm, ctx.options.measurement_error_mm);
-      return check.sigma_mm[lag] * std::max(1.0, from.Displacement(carried) / seen);
+      return check.sigma_mm[lag] * std::max(1.0, e.swing_mm / seen);
     };
     std::vector<double>& sigma = ctx.sigma_mm[i];
     sigma.assign(g.length(), kNaN);
@@ -196,16 +201,14 @@ void FillRigid(Trial& trial, MethodContext& ctx) {
         const double s = static_cast<double>(f - *before) / static_cast<double>(*after - *before);
         const Carrier::Estimate a = from_before->Carry(now), b = from_after->Carry(now);
         fills.Add(f, g.marker, (1.0 - s) * a.position + s * b.position);
-        const double la = lag_sigma(lag_before, f - *before, *from_before, a.position),
-                     lb = lag_sigma(lag_after, *after - f, *from_after, b.position);
+        const double la = lag_sigma(lag_before, f - *before, a), lb = lag_sigma(lag_after, *after - f, b);
         const double lag = std::isfinite(la) && std::isfinite(lb) ? (1.0 - s) * la + s * lb
                                                                   : std::isfinite(la) ? la : lb;
         sigma_f = std::hypot(std::isfinite(lag) ? lag : 0.0, (1.0 - s) * a.fit_sigma_mm + s * b.fit_sigma_mm);
       } else {
         const Carrier::Estimate e = (before ? from_before : from_after)->Carry(now);
         fills.Add(f, g.marker, e.position);
-        const double lag = before ? lag_sigma(lag_before, f - *before, *from_before, e.position)
-                                  : lag_sigma(lag_after, *after - f, *from_after, e.position);
+        const double lag = before ? lag_sigma(lag_before, f - *before, e) : lag_sigma(lag_after, *after - f, e);
         sigma_f = std::hypot(std::isfinite(lag) ? lag : 0.0, e.fit_sigma_mm);
       }
     }
