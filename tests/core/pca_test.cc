@@ -95,7 +95,7 @@ TEST(PcaFill, StaysBoundedWhenANeighbourHeldStillInTrainingAndMovesInTheGap) {
     for (std::size_t m = 1; m < still; ++m) others += Eigen::Map<const Eigen::Vector3d>(t.at(f, m));
     others /= static_cast<double>(still - 1);
     const double jump = f >= 120 && f <= 159 ? 40.0 : 0.0;
-    const Eigen::Vector3d wobble(1e-7 * rng.Uniform(-1.0, 1.0), 1e-7 * rng.Uniform(-1.0, 1.0), 1e-7 * rng.Uniform(-1.0, 1.0));
+    const Eigen::Vector3d wobble = 1e-7 * rng.UniformPoint(-1.0, 1.0);
     const Eigen::Vector3d p = others + Eigen::Vector3d(100.0 + jump, 50.0, 20.0) + wobble;
     for (int k = 0; k < 3; ++k) {
       t.at(f, still)[k] = p[k];

@@ -57,7 +57,7 @@ Trial BodyTrial(std::size_t frames, std::size_t bodies, double rate, double nois
         labels.push_back((bodies > 1 ? "B" + std::to_string(b + 1) + ":" : std::string()) + skeleton[s].name +
                          std::to_string(k + 1));
         const double r = skeleton[s].size;
-        local.emplace_back(s, skeleton[s].centre + Eigen::Vector3d(rng.Uniform(-r, r), rng.Uniform(-r, r), rng.Uniform(-r, r)));
+        local.emplace_back(s, skeleton[s].centre + rng.UniformPoint(-r, r));
       }
   Trial t = MakeEmptyTrial(labels, frames, rate, Units::kMillimetres);
   const double omega = 2.0 * M_PI * 0.9;  // gait cycle ≈ 0.9 Hz

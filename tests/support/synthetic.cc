@@ -16,7 +16,7 @@ Trial RigidClusterTrial(std::size_t frames, std::size_t markers, double rate, st
   Trial t = MakeEmptyTrial(labels, frames, rate, Units::kMillimetres);
   PortableRandom rng(seed);
   std::vector<Eigen::Vector3d> body(markers);
-  for (auto& p : body) p = Eigen::Vector3d(rng.Uniform(-100.0, 100.0), rng.Uniform(-100.0, 100.0), rng.Uniform(-100.0, 100.0));
+  for (auto& p : body) p = rng.UniformPoint(-100.0, 100.0);
   const Eigen::Vector3d axis = Eigen::Vector3d(0.3, 0.2, 1.0).normalized();
   for (std::size_t f = 0; f < frames; ++f) {
     const double s = static_cast<double>(f) / rate;

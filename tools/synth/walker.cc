@@ -355,7 +355,12 @@ void AddClusterMarkers(Trial& trial, std::size_t markers, std::uint64_t seed) {
   for (std::size_t k = 0; have + k < markers; ++k) {
     const std::size_t s = k % kSegmentCount;
     const Segment& g = kSegments[s];
-    Vector3d dir(2.0 * rng.Uniform() - 1.0, 2.0 * rng.Uniform() - 1.0, 2.0 * rng.Uniform() - 1.0);
+    // One draw per statement, z first: the arguments of one call are evaluated in an unspecified order (GCC right
+    // to left, Clang left to right), and the native and WASM builds must make the same walker from one seed.
+    const double dz = 2.0 * rng.Uniform() - 1.0;
+    const double dy = 2.0 * rng.Uniform() - 1.0;
+    const double dx = 2.0 * rng.Uniform() - 1.0;
+    Vector3d dir(dx, dy, dz);
     if (dir.norm() < 1e-3) dir = Vector3d::UnitX();
     extra.push_back({index(g.a), index(g.b), index(g.c), (40.0 + 50.0 * rng.Uniform()) * dir.normalized()});
     labels.push_back(std::string(g.name) + std::to_string(++per_segment[s]));
