@@ -191,6 +191,7 @@ TEST(Explain, ExplainsTheDemoWalkerWhereverItIsFilled) {
     for (std::size_t f = g.first; f <= g.last; f += 8) frames.push_back(f);
     if (frames.back() != g.last) frames.push_back(g.last);
     for (std::size_t f : frames) {
+      if (filled.trial.state_at(f, g.marker) != SampleState::kFilled) continue;  // left by Fill()'s guard
       const Explanation e = Explain(t, g.marker, f, FillOptions{});
       ++explained;
       ASSERT_EQ(e.estimate, At(filled.trial, f, g.marker)) << t.labels[g.marker] << " frame " << f;

@@ -139,6 +139,89 @@ TEST(KeepPlausible, AJumpInAGapAtTheTrialsStartCutsAHoleToo) {
   }
 }
 
+// A rigid cluster turning about z while it moves 1 mm per frame along x: X 40 mm above the plane of its three
+// partners A, B, C (Z up), every sample measured. `height(f)` is X's height above that plane.
+enum ClusterMarker : std::size_t { kTop, kP, kQ, kR, kClusterMarkers };
+template <typename Height>
+Trial Cluster(Height height) {
+  Trial t = MakeEmptyTrial({"X", "A", "B", "C"}, kFrames, kRate, Units::kMillimetres);
+  for (std::size_t f = 0; f < kFrames; ++f) {
+    const double turn = 0.003 * static_cast<double>(f), c = std::cos(turn), s = std::sin(turn);
+    const double local[kClusterMarkers][3] = {{30, 30, height(f)}, {0, 0, 0}, {100, 0, 0}, {0, 100, 0}};
+    for (std::size_t m = 0; m < kClusterMarkers; ++m) {
+      double* p = t.at(f, m);
+      p[0] = static_cast<double>(f) + c * local[m][0] - s * local[m][1];
+      p[1] = s * local[m][0] + c * local[m][1];
+      p[2] = 1000.0 + local[m][2];
+      t.state[t.sample(f, m)] = SampleState::kMeasured;
+    }
+  }
+  return t;
+}
+
+// `input` with X's gap [kGapFirst, kGapLast] filled by its mirror image through the partners' plane (z = 1000).
+Trial MirroredTop(const Trial& input, const Trial& truth) {
+  Trial out = input;
+  for (std::size_t f = kGapFirst; f <= kGapLast; ++f) {
+    const double* q = truth.at(f, kTop);
+    double* p = out.at(f, kTop);
+    p[0] = q[0];
+    p[1] = q[1];
+    p[2] = 2000.0 - q[2];
+    out.state[out.sample(f, kTop)] = SampleState::kFilled;
+  }
+  return out;
+}
+
+TEST(KeepPlausible, AMirrorImageThroughThePartnersIsLeftThoughEveryDistanceMatches) {
+  const Trial truth = Cluster([](std::size_t) { return 40.0; });
+  Trial input = truth;
+  Remove(input, kTop, kGapFirst, kGapLast);
+  // 80 mm below the truth, at exactly its distances from A, B and C, inside the volume, and 40 mm from their
+  // plane, beyond 2.5 % of the volume's diagonal (about 1.1 m: 28 mm). Of the other rules only the speed rule (at
+  // most about 2.5 mm per frame from either anchor) would leave anything, some 40 frames at each end of the gap.
+  Trial out = MirroredTop(input, truth);
+  std::vector<LeftCode> codes(input.state.size(), LeftCode::kNone);
+  KeepPlausible(input, FillOptions{}, {}, {}, out, codes);
+  for (std::size_t f = kGapFirst; f <= kGapLast; ++f) {
+    EXPECT_EQ(out.state_at(f, kTop), SampleState::kMissing) << f;
+    EXPECT_EQ(codes[out.sample(f, kTop)], LeftCode::kMirrored) << f;
+  }
+  EXPECT_NE(LeftCodeText(LeftCode::kMirrored, FillOptions{}).find("mirror image"), std::string::npos);
+
+  // The true position passes.
+  Trial exact = FilledX(input, truth, 0.0);
+  std::vector<LeftCode> none(input.state.size(), LeftCode::kNone);
+  KeepPlausible(input, FillOptions{}, {}, {}, exact, none);
+  for (std::size_t f = kGapFirst; f <= kGapLast; ++f) EXPECT_EQ(exact.state_at(f, kTop), SampleState::kFilled) << f;
+}
+
+TEST(KeepPlausible, AMirrorImageNearThePartnersPlaneIsLeftToTheOtherRules) {
+  // X 20 mm above the plane: its mirror image is 40 mm off, within twice the reach (2 × 28 mm), an error of the
+  // size the other rules leave to the method's σ.
+  const Trial truth = Cluster([](std::size_t) { return 20.0; });
+  Trial input = truth;
+  Remove(input, kTop, kGapFirst, kGapLast);
+  Trial out = MirroredTop(input, truth);
+  std::vector<LeftCode> codes(input.state.size(), LeftCode::kNone);
+  KeepPlausible(input, FillOptions{}, {}, {}, out, codes);
+  for (std::size_t f = kGapFirst; f <= kGapLast; ++f) EXPECT_NE(codes[out.sample(f, kTop)], LeftCode::kMirrored) << f;
+  EXPECT_EQ(out.state_at(500, kTop), SampleState::kFilled);
+}
+
+TEST(KeepPlausible, ASideTheTrialMeasuredTheMarkerOnIsNoMirrorImage) {
+  // X passes through its partners' plane and back in the frames measured (40 mm above to 40 mm below): neither
+  // side is the body's, so the fill below the plane stays.
+  const Trial truth = Cluster([](std::size_t f) { return 40.0 * std::cos(0.01 * static_cast<double>(f)); });
+  Trial input = truth;
+  Remove(input, kTop, kGapFirst, kGapLast);
+  Trial out = MirroredTop(input, truth);
+  std::vector<LeftCode> codes(input.state.size(), LeftCode::kNone);
+  KeepPlausible(input, FillOptions{}, {}, {}, out, codes);
+  for (std::size_t f = kGapFirst; f <= kGapLast; ++f) EXPECT_NE(codes[out.sample(f, kTop)], LeftCode::kMirrored) << f;
+  EXPECT_EQ(out.state_at(500, kTop), SampleState::kFilled);
+}
+
 // A method standing in for one that estimates its error: it writes the true position of every missing sample
 // with the σ it is given, so that only the σ decides what the guard keeps.
 FillMethod TruthWithSigma(const Trial& truth, double sigma_mm) {

@@ -35,6 +35,17 @@ constexpr double kRelativeTolerance = 0.2;
 // tolerances: no joint bends that far beyond what the trial showed, and a majority of looser partners cannot
 // outvote it.
 constexpr double kGrossTolerances = 3.0;
+// A marker's orientation against three of its partners: the signed volume of the tetrahedron they span over the
+// product of its three edges from the marker, in [−1, 1] (0 in the partners' plane, ±1 with the edges at right
+// angles). Three partners oriented one way in every frame the trial measured them with the marker, by more than
+// this margin, are oriented; a sample beyond the margin on the other side is their mirror image, which no motion
+// of a body produces. It is left where it lies farther from each such triple's plane than kMirrorShare of the
+// measured volume's diagonal, so that it and its reflection (the truth, if the estimate is that mirror image) are
+// more than twice that apart: half the volume's margin, the bound rule 6 puts on σ. Nearer its partners' plane a
+// mirror image is a smaller error than the guard is built to catch (docs/algorithm.md, "What the data support",
+// rule 8: how both were chosen).
+constexpr double kOrientationMargin = 0.05;
+constexpr double kMirrorShare = kVolumeMargin / 4.0;
 
 Eigen::Vector3d At(const Trial& t, std::size_t f, std::size_t m) {
   const double* p = t.at(f, m);
@@ -83,6 +94,54 @@ std::vector<Partner> SteadiestPartners(const Trial& t, std::size_t i, const std:
 }
 
 bool Present(const Trial& t, std::size_t f, std::size_t m) { return t.state_at(f, m) != SampleState::kMissing; }
+
+double Orientation(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                   const Eigen::Vector3d& c) {
+  const Eigen::Vector3d u = a - p, v = b - p, w = c - p;
+  const double edges = u.norm() * v.norm() * w.norm();
+  return edges > 0.0 ? u.dot(v.cross(w)) / edges : 0.0;
+}
+
+// The distance from p to the plane through a, b and c (0 when they are collinear).
+double PlaneDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                     const Eigen::Vector3d& c) {
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  const double length = n.norm();
+  return length > 0.0 ? std::abs((p - a).dot(n)) / length : 0.0;
+}
+
+// Three partners of a marker that the trial always measured on one side of it: `side` is +1 or −1, the sign of
+// Orientation(marker, a, b, c) in every frame read where all four are measured.
+struct Triple {
+  std::size_t a, b, c;
+  double side;
+};
+
+// The oriented triples among `partners` of marker i, over `frames` (as many frames with all four measured as
+// SteadiestPartners asks of a partner).
+std::vector<Triple> OrientedTriples(const Trial& t, std::size_t i, const std::vector<Partner>& partners,
+                                    const std::vector<std::size_t>& frames) {
+  const double enough = std::max(10.0, 0.02 * static_cast<double>(frames.size()));
+  std::vector<Triple> out;
+  for (std::size_t x = 0; x < partners.size(); ++x)
+    for (std::size_t y = x + 1; y < partners.size(); ++y)
+      for (std::size_t z = y + 1; z < partners.size(); ++z) {
+        const std::size_t a = partners[x].marker, b = partners[y].marker, c = partners[z].marker;
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        std::size_t count = 0;
+        for (std::size_t f : frames) {
+          if (!t.present(f, i) || !t.present(f, a) || !t.present(f, b) || !t.present(f, c)) continue;
+          const double o = Orientation(At(t, f, i), At(t, f, a), At(t, f, b), At(t, f, c));
+          lo = std::min(lo, o);
+          hi = std::max(hi, o);
+          ++count;
+        }
+        if (static_cast<double>(count) < enough) continue;
+        if (lo > kOrientationMargin) out.push_back({a, b, c, 1.0});
+        if (hi < -kOrientationMargin) out.push_back({a, b, c, -1.0});
+      }
+  return out;
+}
 
 // The box of every measured sample of the trial (lo > hi, infinite, when nothing is measured).
 void MeasuredBox(const Trial& t, Eigen::Vector3d& lo, Eigen::Vector3d& hi) {
@@ -204,6 +263,9 @@ std::string LeftCodeText(LeftCode code, const FillOptions& o) {
     case LeftCode::kPartnerDistance:
       return "implausible estimate: its distances to the marker's steadiest partners leave the range the trial "
              "measured";
+    case LeftCode::kMirrored:
+      return "implausible estimate: it lies on the other side of the marker's steadiest partners from every frame "
+             "the trial measured them together, a mirror image no movement produces";
     case LeftCode::kNoPartner:
       std::snprintf(buf, sizeof buf, "%g", o.partnerless_horizon_s);
       return std::string("none of the marker's steadiest partners is measured there and its own samples are more "
@@ -258,6 +320,7 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
     }
   if (!std::isfinite(lo[0])) return;  // nothing measured: no method fills anything
   const double margin = kVolumeMargin * (hi - lo).norm();
+  const double mirror_reach = kMirrorShare * (hi - lo).norm();
   const double sigma_limit_mm = SigmaLimit(lo, hi, input);
   // A marker's own fastest step can miss the fastest moments of the trial when its gaps cover them, so the bound
   // is at least the median over the markers of their fastest steps.
@@ -295,6 +358,7 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
 
   const std::size_t alone = FramesIn(options.partnerless_horizon_s, input.rate);
   std::vector<std::vector<Partner>> partners_of(n);
+  std::vector<std::vector<Triple>> triples_of(n);
   std::vector<std::uint8_t> has_partners(n, 0);
   for (const Gap& g : FindGaps(input)) {
     const std::size_t m = g.marker;
@@ -303,9 +367,11 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
       any_filled = out.state_at(f, m) == SampleState::kFilled;
     if (!any_filled) continue;
 
-    // 1. The volume and the partners (found once per marker, whichever of its gaps needs them first).
+    // 1. The volume, the partners and their orientation (found once per marker, whichever of its gaps needs them
+    // first).
     if (!has_partners[m]) {
       partners_of[m] = SteadiestPartners(input, m, stat_frames);
+      triples_of[m] = OrientedTriples(input, m, partners_of[m], stat_frames);
       has_partners[m] = 1;
     }
     const std::vector<Partner>& partners = partners_of[m];
@@ -334,9 +400,22 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
         Remove(out, f, m, LeftCode::kSigma, codes);
         continue;
       }
+      // The oriented triples measured in its frame: more than half of them on their other side is a mirror image,
+      // left where the sample lies farther than the mirror reach from each of their planes.
+      std::size_t judged = 0, mirrored = 0;
+      double nearest_plane = std::numeric_limits<double>::infinity();
+      for (const Triple& q : triples_of[m]) {
+        if (!Present(input, f, q.a) || !Present(input, f, q.b) || !Present(input, f, q.c)) continue;
+        ++judged;
+        const Eigen::Vector3d a = At(input, f, q.a), b = At(input, f, q.b), c = At(input, f, q.c);
+        if (q.side * Orientation(p, a, b, c) >= -kOrientationMargin) continue;
+        ++mirrored;
+        nearest_plane = std::min(nearest_plane, PlaneDistance(p, a, b, c));
+      }
       if (!TiedToBody(input, partners, g, f, alone))
         Remove(out, f, m, partners.empty() ? LeftCode::kNoPartnerKnown : LeftCode::kNoPartner, codes);
       else if (checked > 0 && (gross || 2 * outside > checked)) Remove(out, f, m, LeftCode::kPartnerDistance, codes);
+      else if (2 * mirrored > judged && nearest_plane > mirror_reach) Remove(out, f, m, LeftCode::kMirrored, codes);
     }
 
     // 2. Speed: the marker cannot have travelled from where it was last measured before the gap (and to where it

@@ -14,6 +14,9 @@
 //  - its distances to the marker's steadiest partners that are measured in its frame stay within the range the
 //    trial measured for them, widened by a tolerance; a sample is implausible when more than half of those
 //    partners say so, or when one of them is outside by more than three tolerances;
+//  - it is not a far mirror image of its position through its partners: of the triples of its steadiest partners
+//    that the trial measured always on one side of it (by a margin), at most half of those measured in its frame
+//    see it on the other, or it lies within 2.5 % of the volume's diagonal of one of those triples' planes;
 //  - it is no farther from the marker's measured sample just before the gap (and just after it) than the marker
 //    could travel in the frames between at plausibility_speed_factor × its fastest measured speed, plus a slack
 //    for the step onto the gap;
@@ -42,6 +45,7 @@ enum class LeftCode : std::uint8_t {
   kOutsideVolume,
   kSigma,            // too few partners to check it, and the method's own σ puts 2σ beyond the volume's margin
   kPartnerDistance,
+  kMirrored,         // on the other side of most of its oriented partner triples (a mirror image)
   kNoPartner,        // none of the steadiest partners is measured there, beyond the extrapolation horizon
   kNoPartnerKnown,   // the marker has no partner (too few frames measured with any other), beyond the horizon
   kSpeed,
