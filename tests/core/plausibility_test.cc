@@ -196,10 +196,9 @@ TEST(KeepPlausible, AMirrorImageThroughThePartnersIsLeftThoughEveryDistanceMatch
   for (std::size_t f = kGapFirst; f <= kGapLast; ++f) EXPECT_EQ(exact.state_at(f, kTop), SampleState::kFilled) << f;
 }
 
-TEST(KeepPlausible, AMirrorImageNearThePartnersPlaneIsLeftToTheOtherRules) {
-  // X 20 mm above the plane: its mirror image is 40 mm off, within twice the reach (2 × 28 mm), an error of the
-  // size the other rules leave to the method's σ.
-  const Trial truth = Cluster([](std::size_t) { return 20.0; });
+// Fills X's gap in `truth` with its mirror image and expects the guard to leave none of it as one (and to keep
+// the middle of the gap).
+void ExpectNoMirrorImageLeft(const Trial& truth) {
   Trial input = truth;
   Remove(input, kTop, kGapFirst, kGapLast);
   Trial out = MirroredTop(input, truth);
@@ -209,17 +208,16 @@ TEST(KeepPlausible, AMirrorImageNearThePartnersPlaneIsLeftToTheOtherRules) {
   EXPECT_EQ(out.state_at(500, kTop), SampleState::kFilled);
 }
 
+TEST(KeepPlausible, AMirrorImageNearThePartnersPlaneIsLeftToTheOtherRules) {
+  // X 20 mm above the plane: its mirror image is 40 mm off, within twice the reach (2 × 28 mm), an error of the
+  // size the other rules leave to the method's σ.
+  ExpectNoMirrorImageLeft(Cluster([](std::size_t) { return 20.0; }));
+}
+
 TEST(KeepPlausible, ASideTheTrialMeasuredTheMarkerOnIsNoMirrorImage) {
   // X passes through its partners' plane and back in the frames measured (40 mm above to 40 mm below): neither
   // side is the body's, so the fill below the plane stays.
-  const Trial truth = Cluster([](std::size_t f) { return 40.0 * std::cos(0.01 * static_cast<double>(f)); });
-  Trial input = truth;
-  Remove(input, kTop, kGapFirst, kGapLast);
-  Trial out = MirroredTop(input, truth);
-  std::vector<LeftCode> codes(input.state.size(), LeftCode::kNone);
-  KeepPlausible(input, FillOptions{}, {}, {}, out, codes);
-  for (std::size_t f = kGapFirst; f <= kGapLast; ++f) EXPECT_NE(codes[out.sample(f, kTop)], LeftCode::kMirrored) << f;
-  EXPECT_EQ(out.state_at(500, kTop), SampleState::kFilled);
+  ExpectNoMirrorImageLeft(Cluster([](std::size_t f) { return 40.0 * std::cos(0.01 * static_cast<double>(f)); }));
 }
 
 // A method standing in for one that estimates its error: it writes the true position of every missing sample
