@@ -80,7 +80,8 @@ struct ExplainedFusion {
   std::vector<double> weight_backward;            // w of the backward estimate (1 − w forward); 0 or 1 where only
                                                   // one pass estimated the frame
   std::vector<std::optional<Point3>> forward, backward;
-  std::vector<std::optional<Point3>> fused;       // what Fill() writes; empty where neither pass estimated it
+  std::vector<std::optional<Point3>> fused;       // the method's fill, which Fill() writes where its guard keeps
+                                                  // it; empty where neither pass estimated it
 };
 
 struct Explanation {
@@ -89,7 +90,9 @@ struct Explanation {
   std::vector<ExplainedAuxiliary> auxiliary;      // A_i, steadiest first
   std::optional<ExplainedPass> forward, backward; // empty when that pass does not serve this gap
   ExplainedFusion fusion;
-  Point3 estimate{};                              // the fused value at `frame`: what Fill() writes there
+  Point3 estimate{};                              // the fused value at `frame`: what Fill() writes there unless
+                                                  // its guard leaves the sample (docs/algorithm.md, "What the data
+                                                  // support"); not re-checked here
   std::optional<Point3> truth;                    // as passed
   std::optional<double> error_mm;                 // ‖estimate − truth‖ in mm, when truth is given
 };
