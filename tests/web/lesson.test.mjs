@@ -11,7 +11,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { root, site, openPage, dropFiles, idle, shot, foreignRequests, engineBuilt, siteAndBrowser } from './helpers.mjs';
+import { root, site, sharedData, openPage, dropFiles, idle, shot, foreignRequests, engineBuilt, siteAndBrowser } from './helpers.mjs';
 
 const gapfillCli = process.env.GAPFILL_CLI || path.join(root, 'build/native/bin/gapfill');
 const demoPath = path.join(site, 'demo.c3d');
@@ -229,6 +229,47 @@ test('"Explain this fill" in the main view explains the selected gap of a loaded
   assert.equal(await page.isVisible('.lesson'), false);
   const after = await page.evaluate(() => ({ summary: window.gapfill.state.summary.name, gaps: window.gapfill.state.gaps.length, engine: window.gapfill.state.engine }));
   assert.deepEqual(after, { summary: main.summary, gaps: main.gaps.length, engine: 'ready' });
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+// A recording with natural gaps whose gomes2021 fill the guard leaves in places where the method did estimate
+// (a partner-less stretch, σ too large with too few partners, a step too fast): explain has an estimate there.
+const guardedRecording = path.join(sharedData, 'formats/c3dorg_s26_qualisys_Capture0002.c3d');
+const GUARD_REASON = /^(implausible estimate|fewer than three of the marker's steadiest partners|none of the marker's steadiest partners)/;
+
+test('the lesson says when the fill leaves the sample it explains missing, and why, and not where the fill writes it', {
+  skip: skipAll || (!fs.existsSync(guardedRecording) && `skipped: ${guardedRecording} is not there (the shared recordings are needed)`),
+}, async (t) => {
+  const { page, context, errors } = await openPage(env.browser, `${env.server.url}index.html`);
+  await dropFiles(page, [{ name: path.basename(guardedRecording), bytes: fs.readFileSync(guardedRecording) }]);
+  await idle(page);
+  await page.selectOption('#method', 'gomes2021');
+  await page.click('#fill-button');
+  await idle(page);
+  const report = await page.evaluate(() => window.gapfill.state.report);
+  const gap = report.gaps.find((g) => (g.left || []).some((s) => GUARD_REASON.test(s.reason)));
+  assert.ok(gap, `the fill leaves some estimate to the guard (this test needs one): ${JSON.stringify(report.gaps.map((g) => g.left))}`);
+  const stretch = gap.left.find((s) => GUARD_REASON.test(s.reason));
+  const frame = Math.floor((stretch.first + stretch.last) / 2);
+  await page.evaluate(([m, f]) => { window.gapfill.selectMarker(m); window.gapfill.setFrame(f); }, [gap.marker, frame]);
+  await page.click('#explain-button');
+  const st = await lessonReady(page, t);
+  if (!st) { await context.close(); return; }
+  assert.deepEqual([st.marker, st.frame, st.left], [gap.marker, frame, stretch.reason]);
+  assert.ok(st.estimate, 'the method\'s estimate is still explained');
+  assert.equal(await page.isVisible('.lesson-left'), true);
+  assert.equal(await page.textContent('.lesson-left'),
+    `The fill leaves this sample missing: ${stretch.reason}. The steps show the estimate the method reached, which is not written.`);
+  await shot(page, 'lesson-left-by-the-fill');
+  // A frame of the same gap that the fill wrote: nothing to say.
+  const written = [...Array(gap.last - gap.first + 1).keys()].map((k) => gap.first + k)
+    .find((f) => !(gap.left || []).some((s) => s.first <= f && f <= s.last));
+  assert.ok(written !== undefined, 'the gap was partly filled');
+  await page.evaluate((f) => window.gapfillLesson.setFrame(f), written);
+  await page.waitForFunction((f) => window.gapfillLesson.state().frame === f && !window.gapfillLesson.state().busy, written, { timeout: 120000 });
+  assert.equal((await lessonState(page)).left, null);
+  assert.equal(await page.isVisible('.lesson-left'), false);
   assert.deepEqual(errors, []);
   await context.close();
 });

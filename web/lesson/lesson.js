@@ -3,7 +3,9 @@
 // the trial into it and asks the worker's `explain` request (wasm/protocol.js, wasm/README.md) for
 // everything the filler used at that sample; toggling principles asks again with `principles` (re-solved live in
 // the worker). On the demo trial it first knocks out a stretch of one marker (`knockout`), fills (`fill`) and
-// measures (`metrics`), so the truth and the error are known.
+// measures (`metrics`), so the truth and the error are known; on a loaded trial it fills too. `explain` gives what
+// the method estimates, which Fill()'s guard may still leave missing: the fill's report says where, and the lesson
+// says so beside the steps.
 //
 // window.gapfillLesson.state() gives the lesson's state as plain data (step, what each step shows and how many,
 // the estimate, the error shown) for tests and the curious.
@@ -26,6 +28,17 @@ const el = (tag, props = {}, ...kids) => {
 // A fresh ArrayBuffer copy of bytes (the bridge transfers what it sends).
 const bufferOf = (b) => (b instanceof ArrayBuffer ? b.slice(0) : b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength));
 const principlesKey = (p) => `${p.p1 ? '1' : ''}${p.p2 ? '2' : ''}${p.p3 ? '3' : ''}`;
+
+// Why the fill of `report` (a fill reply's report) left marker `m` missing at `frame`: the reason of the left
+// stretch holding it, or null where the fill wrote it (or there is no report).
+export function leftReasonAt(report, m, frame) {
+  for (const g of (report && report.gaps) || []) {
+    if (g.marker !== m || frame < g.first || frame > g.last) continue;
+    const s = (g.left || []).find((x) => x.first <= frame && frame <= x.last);
+    return s ? s.reason : null;
+  }
+  return null;
+}
 
 // The sample to explain for marker `m` near `frame`: that frame when the marker is missing or filled there
 // (states: 0 measured, 1 missing, 2 filled), else the middle of its nearest gap, else null.
@@ -73,6 +86,7 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     stepNav.append(b);
     return b;
   });
+  const leftNote = el('p', { className: 'lesson-left', hidden: true });
   const textBox = el('div', { className: 'lesson-text' });
   const facts = el('dl', { className: 'lesson-facts' });
   const controls = el('div', { className: 'lesson-controls' });
@@ -89,7 +103,7 @@ export function createLesson({ createWorker, demo, host = document.body, standal
   const next = el('button', { type: 'button', className: 'primary', textContent: 'Next ▶' });
   back.addEventListener('click', () => go(state.step - 1));
   next.addEventListener('click', () => go(state.step + 1));
-  const side = el('aside', { className: 'lesson-side' }, stepNav, textBox, facts, controls, chartBox,
+  const side = el('aside', { className: 'lesson-side' }, stepNav, leftNote, textBox, facts, controls, chartBox,
     el('div', { className: 'lesson-nav' }, back, el('span', { className: 'spacer' }), next));
   root.append(top, el('div', { className: 'lesson-body' }, el('section', { className: 'lesson-stage' }, viewBox, viewButton, legend, status), side));
   host.append(root);
@@ -118,11 +132,13 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     charts: {},                         // what the current step's charts drew
     text: { title: '', refs: '' },
     requests: 0,                        // explain requests answered
+    left: null,                         // why the fill leaves this sample missing (its report), null where written
   };
   let bridge = null;
   let trial = null;          // {summary, points, states, frames, markers, labels, rate, units, upAxis, truthPoints}
   let reply = null;          // the last explain reply
   let options = { method: 'gomes2021' };
+  let fillReport = null;     // the report of the lesson's own fill of the trial with `options`
   let generation = 0;        // increments when a new sample or trial is opened; stale replies are dropped
   let newSample = true;      // the next reply is for another sample: show the pass with more weight there
 
@@ -190,6 +206,8 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     state.estimate = state.truth = state.errorMm = state.resolved = null;
     state.errorText = state.gapRmseText = '';
     state.gapRmseMm = null;
+    state.left = null;
+    fillReport = null;
     newSample = true;
     try {
       await work(gen);
@@ -221,7 +239,7 @@ export function createLesson({ createWorker, demo, host = document.body, standal
       }
       options = { method: 'gomes2021' };
       setStatus('loading', `Filling the demo trial (${trial.labels[m]} was removed in frames ${first}–${last})…`);
-      await b.request({ type: Request.FILL, options });
+      fillReport = (await b.request({ type: Request.FILL, options })).report;
       const metrics = await b.request({ type: Request.METRICS });
       if (gen !== generation) return;
       state.gapRmseMm = metrics.rmseMarkerMm;
@@ -240,6 +258,9 @@ export function createLesson({ createWorker, demo, host = document.body, standal
       if (gen !== generation) return;
       takeTrial(loaded, loaded, null);
       options = { ...fillOptions, method: 'gomes2021' };
+      setStatus('loading', `Filling ${name} with gomes2021, to see which samples the fill writes…`);
+      fillReport = (await b.request({ type: Request.FILL, options })).report;
+      if (gen !== generation) return;
       state.step = 1;
       await explainAt(marker, frame, gen);
     });
@@ -272,6 +293,9 @@ export function createLesson({ createWorker, demo, host = document.body, standal
     direction.options[0].disabled = !r.forward;
     direction.options[1].disabled = !r.backward;
     sampleLine.textContent = `${trial.summary.name} · ${r.label} at frame ${r.frame} · ${state.mode === 'demo' ? 'knocked out: truth known' : 'missing in the file: truth unknown'}`;
+    state.left = leftReasonAt(fillReport, r.marker, r.frame);
+    leftNote.hidden = !state.left;
+    leftNote.textContent = state.left ? `The fill leaves this sample missing: ${state.left}. The steps show the estimate the method reached, which is not written.` : '';
     setStatus('ready', '');
     state.busy = false;
     render();
@@ -416,9 +440,9 @@ export function createLesson({ createWorker, demo, host = document.body, standal
       addLegend(C.bone, 'links between markers that keep their distance');
     }
     sc?.point('estimate', shownEstimate, C.estimate, 11);
-    sc?.label(pass ? `${r.label} (${state.direction} estimate)` : `${r.label} (filled)`, shownEstimate, C.estimate, step === 5 ? -22 : 0);
+    sc?.label(pass ? `${r.label} (${state.direction} estimate)` : `${r.label} (${state.left ? 'estimated, left missing' : 'filled'})`, shownEstimate, C.estimate, step === 5 ? -22 : 0);
     count('estimate');
-    addLegend(C.estimate, S.usesPass ? `${r.label}: the ${state.direction} pass's estimate` : `${r.label} where the filler put it`);
+    addLegend(C.estimate, S.usesPass ? `${r.label}: the ${state.direction} pass's estimate` : state.left ? `${r.label} where the method estimated it (not written)` : `${r.label} where the filler put it`);
 
     chartBox.replaceChildren();
     const charts = {};
