@@ -58,6 +58,11 @@ struct Partner {
   double tol;     // that tolerance
 };
 
+// How many of the frames read a statistic of a marker with others needs: at least 10, or 2 % of them.
+double EnoughFrames(const std::vector<std::size_t>& frames) {
+  return std::max(10.0, 0.02 * static_cast<double>(frames.size()));
+}
+
 // The steadiest partners of marker i: among the markers measured together with it on enough frames, the kPartners
 // whose distance to it varies least.
 std::vector<Partner> SteadiestPartners(const Trial& t, std::size_t i, const std::vector<std::size_t>& frames) {
@@ -79,7 +84,7 @@ std::vector<Partner> SteadiestPartners(const Trial& t, std::size_t i, const std:
       x.hi = std::max(x.hi, d);
     }
   }
-  const double enough = std::max(10.0, 0.02 * static_cast<double>(frames.size()));
+  const double enough = EnoughFrames(frames);
   std::vector<std::pair<double, std::size_t>> order;  // (σ, j)
   for (std::size_t j = 0; j < n; ++j)
     if (j != i && s[j].d.count() >= enough) order.emplace_back(s[j].d.sd(), j);
@@ -117,11 +122,11 @@ struct Triple {
   double side;
 };
 
-// The oriented triples among `partners` of marker i, over `frames` (as many frames with all four measured as
+// The oriented triples among `partners` of marker i, over `frames` (EnoughFrames with all four measured, as
 // SteadiestPartners asks of a partner).
 std::vector<Triple> OrientedTriples(const Trial& t, std::size_t i, const std::vector<Partner>& partners,
                                     const std::vector<std::size_t>& frames) {
-  const double enough = std::max(10.0, 0.02 * static_cast<double>(frames.size()));
+  const double enough = EnoughFrames(frames);
   std::vector<Triple> out;
   for (std::size_t x = 0; x < partners.size(); ++x)
     for (std::size_t y = x + 1; y < partners.size(); ++y)
@@ -402,20 +407,23 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
       }
       // The oriented triples measured in its frame: more than half of them on their other side is a mirror image,
       // left where the sample lies farther than the mirror reach from each of their planes.
-      std::size_t judged = 0, mirrored = 0;
-      double nearest_plane = std::numeric_limits<double>::infinity();
-      for (const Triple& q : triples_of[m]) {
-        if (!Present(input, f, q.a) || !Present(input, f, q.b) || !Present(input, f, q.c)) continue;
-        ++judged;
-        const Eigen::Vector3d a = At(input, f, q.a), b = At(input, f, q.b), c = At(input, f, q.c);
-        if (q.side * Orientation(p, a, b, c) >= -kOrientationMargin) continue;
-        ++mirrored;
-        nearest_plane = std::min(nearest_plane, PlaneDistance(p, a, b, c));
-      }
+      auto far_mirror_image = [&] {
+        std::size_t judged = 0, mirrored = 0;
+        double nearest_plane = std::numeric_limits<double>::infinity();
+        for (const Triple& q : triples_of[m]) {
+          if (!Present(input, f, q.a) || !Present(input, f, q.b) || !Present(input, f, q.c)) continue;
+          ++judged;
+          const Eigen::Vector3d a = At(input, f, q.a), b = At(input, f, q.b), c = At(input, f, q.c);
+          if (q.side * Orientation(p, a, b, c) >= -kOrientationMargin) continue;
+          ++mirrored;
+          nearest_plane = std::min(nearest_plane, PlaneDistance(p, a, b, c));
+        }
+        return 2 * mirrored > judged && nearest_plane > mirror_reach;
+      };
       if (!TiedToBody(input, partners, g, f, alone))
         Remove(out, f, m, partners.empty() ? LeftCode::kNoPartnerKnown : LeftCode::kNoPartner, codes);
       else if (checked > 0 && (gross || 2 * outside > checked)) Remove(out, f, m, LeftCode::kPartnerDistance, codes);
-      else if (2 * mirrored > judged && nearest_plane > mirror_reach) Remove(out, f, m, LeftCode::kMirrored, codes);
+      else if (far_mirror_image()) Remove(out, f, m, LeftCode::kMirrored, codes);
     }
 
     // 2. Speed: the marker cannot have travelled from where it was last measured before the gap (and to where it
