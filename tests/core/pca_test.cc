@@ -124,6 +124,33 @@ TEST(PcaFill, StaysBoundedWhenANeighbourHeldStillInTrainingAndMovesInTheGap) {
   EXPECT_LT(worst, 2.0 * reach) << "the reconstruction left the trial's extent";
 }
 
+TEST(PcaFill, LeavesFramesWhereItsOwnSigmaPutsTwoSigmaBeyondTheVolumesMarginThoughEveryNeighbourIsMeasured) {
+  // L1 wanders 120 mm about its place, faster than and unrelated to the trial's three components: no posture of
+  // the neighbours says where it is, pca misses it on its training frames by about that much, and its σ says so.
+  // Every other marker is measured in the gap, so the guard's rule 6 (σ) would not apply; pca leaves the frames
+  // itself, as it would leave a sample outside the volume.
+  Trial t = testing::LowRankTrial(400, 10, 3);
+  for (std::size_t f = 0; f < t.frames; ++f) {
+    const double x = static_cast<double>(f);
+    const Eigen::Vector3d wander(std::sin(0.173 * x), std::cos(0.311 * x), std::sin(0.097 * x + 1.0));
+    for (int k = 0; k < 3; ++k) t.at(f, 0)[k] += 120.0 * wander[k];
+  }
+  testing::RemoveSamples(t, 0, 200, 259);
+  const double limit_mm = 0.05 * testing::MeasuredDiagonalMm(t);
+  ASSERT_LT(limit_mm, 60.0);  // the wander's RMS (about 120 mm) is beyond it
+  const FillResult r = Fill(t, Pca());
+  const GapReport& g = r.report.gaps[0];
+  EXPECT_EQ(g.filled_samples, 0u);
+  EXPECT_EQ(g.status, GapStatus::kNotFilled);
+  EXPECT_NE(g.reason.find("pca: its own σ here"), std::string::npos) << g.reason;
+  EXPECT_NE(g.reason.find("puts 2σ beyond 10 % of the measured volume's diagonal"), std::string::npos) << g.reason;
+  // Without the wander pca reconstructs the same gap, with a σ well inside the bound.
+  Trial quiet = testing::LowRankTrial(400, 10, 3);
+  testing::RemoveSamples(quiet, 0, 200, 259);
+  const FillResult q = Fill(quiet, Pca());
+  EXPECT_EQ(q.report.gaps[0].status, GapStatus::kFilled) << q.report.gaps[0].reason;
+}
+
 TEST(PcaFill, WorksInMetresAsInMillimetres) {
   Trial mm = testing::LowRankTrial(300, 8, 3);
   testing::RemoveSamples(mm, 3, 100, 149);

@@ -116,26 +116,31 @@ std::vector<double> SelfCheckSigma(
   return sigma;
 }
 
+void LeaveWithReason(MethodContext& ctx, std::size_t i, const std::vector<bool>& left, const std::string& reason) {
+  const Gap& g = ctx.gaps[i];
+  std::vector<LeftStretch>& stretches = ctx.stretches[i];
+  for (std::size_t k = 0; k < g.length() && k < left.size(); ++k) {
+    if (!left[k]) continue;
+    const std::size_t f = g.first + k;
+    if (!stretches.empty() && stretches.back().last + 1 == f && stretches.back().reason == reason)
+      stretches.back().last = f;
+    else
+      stretches.push_back({f, f, reason});
+  }
+}
+
 void RefuseWhereSelfCheckFails(MethodContext& ctx, std::size_t i, const std::vector<double>& sigma,
                                double sigma_limit_mm, std::string_view what, std::vector<bool>& refused) {
   const Gap& g = ctx.gaps[i];
   refused.assign(g.length(), false);
-  for (std::size_t k = 0; k < g.length(); ++k) {
-    if (!(sigma[k] > sigma_limit_mm)) continue;  // NaN: nothing could check it, and the guard decides
-    refused[k] = true;
-    const std::size_t f = g.first + k;
-    std::vector<LeftStretch>& left = ctx.stretches[i];
-    if (!left.empty() && left.back().last + 1 == f) {
-      left.back().last = f;
-    } else {
-      char text[64];
-      std::snprintf(text, sizeof text, "%.0f mm", sigma_limit_mm);
-      left.push_back({f, f,
-                      std::string(what) + " across a gap this long misses this marker's own measured stretches of " +
-                          "the same length by more than " + text +
-                          " RMS here (2σ beyond 10 % of the measured volume's diagonal)"});
-    }
-  }
+  for (std::size_t k = 0; k < g.length(); ++k)
+    refused[k] = sigma[k] > sigma_limit_mm;  // NaN: nothing could check it, and the guard decides
+  char text[64];
+  std::snprintf(text, sizeof text, "%.0f mm", sigma_limit_mm);
+  LeaveWithReason(ctx, i, refused,
+                  std::string(what) + " across a gap this long misses this marker's own measured stretches of the " +
+                      "same length by more than " + text + " RMS here (2σ beyond 10 % of the measured volume's " +
+                      "diagonal)");
 }
 
 }  // namespace gapfill::comparators

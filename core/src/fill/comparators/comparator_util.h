@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <functional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -116,6 +117,10 @@ constexpr std::size_t kSelfCheckWindows = 32;
 std::vector<double> SelfCheckSigma(
     const Trial& trial, std::size_t marker, std::size_t length,
     const std::function<bool(std::size_t first, std::vector<Eigen::Vector3d>& out)>& estimate);
+
+// Names each run of frames k of gap i with left[k] set in ctx.stretches[i], with `reason` (consecutive frames with
+// the same reason make one stretch).
+void LeaveWithReason(MethodContext& ctx, std::size_t i, const std::vector<bool>& left, const std::string& reason);
 
 // The frames of gap i an interpolating method must leave given its self-check σ (SelfCheckSigma): `refused[k]` is
 // set where σ exceeds `sigma_limit_mm` (the guard's rule 6 bound, plausibility.h SigmaLimitMm), i.e. where the

@@ -20,6 +20,9 @@
 //     mapped back, x̂ = m₀ V₀ (V₀ᵀ V) Vᵀ; then undo the weights, the normalisation and the body frame.
 //  6. σ per filled sample (MethodContext::sigma_mm): the reconstruction's RMS miss of the target on the training
 //     frames, scaled up where the gap frame's zeroed row lies farther off the N₀ subspace than theirs did.
+//  7. A frame whose σ puts 2σ beyond the guard's rule 6 bound (10 % of the measured volume's diagonal) is left,
+//     however many partners are measured there: their distances do not pin down where pca put the marker, and
+//     the reconstruction itself says it may be that far off (docs/algorithm.md, "pca", step 7).
 // The authors' code multiplies the scores by T = Vᵀ V₀, the transpose of the change of basis V₀ᵀ V used here; the
 // two agree when the bases match up to sign, which the small missing-marker weight arranges.
 #include <algorithm>
@@ -32,6 +35,7 @@
 
 #include "comparator_util.h"
 #include "fill/methods.h"
+#include "fill/plausibility.h"
 
 namespace gapfill {
 namespace {
@@ -86,6 +90,7 @@ void FillPca(Trial& trial, MethodContext& ctx) {
     for (std::size_t m = 0; m < markers; ++m)
       if (!trial.present(f, m)) has_gaps[m] = true;
 
+  const double sigma_limit_mm = SigmaLimitMm(trial);
   comparators::PendingFills fills;
   for (std::size_t j = 0; j < gapped.size(); ++j) {
     const std::size_t target = gapped[j];
@@ -218,6 +223,7 @@ void FillPca(Trial& trial, MethodContext& ctx) {
       std::vector<double>& sigma_mm = ctx.sigma_mm[gap_index];
       sigma_mm.assign(g.length(), std::numeric_limits<double>::quiet_NaN());
       std::size_t refused = 0;
+      std::vector<bool> unsure(g.length(), false);
       for (std::size_t f = g.first; f <= g.last; ++f) {
         const Eigen::RowVectorXd m0 = (body_row(f) - mean_zeroed).cwiseProduct(scale);  // target columns stay 0
         const Eigen::Vector3d body = reconstruct(m0);
@@ -225,10 +231,20 @@ void FillPca(Trial& trial, MethodContext& ctx) {
           ++refused;
           continue;
         }
-        fills.Add(f, target, body + centroid(f));
-        sigma_mm[f - g.first] =
+        const double s =
             sigma_train_mm * (residual_rms > 0.0 ? std::max(1.0, off_subspace(m0) / residual_rms) : 1.0);
+        // 7. Where 2σ exceeds the guard's rule 6 bound the frame is left, whatever partners are measured there.
+        if (s > sigma_limit_mm) {
+          unsure[f - g.first] = true;
+          continue;
+        }
+        fills.Add(f, target, body + centroid(f));
+        sigma_mm[f - g.first] = s;
       }
+      comparators::LeaveWithReason(ctx, gap_index, unsure,
+                                   "pca: its own σ here (its miss on the training frames, scaled by how unlike "
+                                   "them the neighbours' posture is) puts 2σ beyond 10 % of the measured volume's "
+                                   "diagonal");
       if (refused > 0)
         ctx.reasons[gap_index] = "pca: the neighbours' posture in these frames lies outside what the training "
                                  "frames span, and the reconstruction would extrapolate (" +
