@@ -124,7 +124,84 @@ TEST(AutoFill, ALoneCandidatesOwnSigmaVouchesOnlyWhileTwoSigmaStaysWithinAgreeme
   }
   EXPECT_GT(vouched, 5u);
   EXPECT_GT(left, 10u);
-  EXPECT_NE(g.reason.find("only rigid filled it and nothing corroborates that"), std::string::npos) << g.reason;
+  // Here 10 % of the measured volume's diagonal is the tighter bound: past it rigid's σ says it may be as far off
+  // as a sample outside the volume.
+  EXPECT_NE(g.reason.find("only rigid filled it, and its own σ there puts 2σ beyond 10 % of the measured volume's "
+                          "diagonal"),
+            std::string::npos)
+      << g.reason;
+}
+
+TEST(AutoFill, ACandidateWhoseOwnSigmaPutsTwoSigmaBeyondTheVolumesMarginWritesNoSampleOfAnEndGapThoughAnotherAgrees) {
+  // M1 slides 120 mm to and fro against the rest of the cluster; its gap runs to the trial's end with the four
+  // others measured throughout, so the guard checks every sample against three or more partners and leaves rule 6
+  // (σ) aside. rigid and gomes2021_rigid read the same donors and agree; their own σ grows from the anchor past
+  // the bound, 10 % of the measured volume's diagonal for 2σ, and from there their estimates are not written.
+  Trial t = testing::RigidClusterTrial(300, 5);
+  const Eigen::Vector3d along = Eigen::Vector3d(1.0, -0.5, 0.3).normalized();
+  for (std::size_t f = 0; f < t.frames; ++f) {
+    const double slide = 120.0 * std::sin(2.0 * M_PI * 0.2 * (static_cast<double>(f) - 219.0) / 100.0);
+    for (int k = 0; k < 3; ++k) t.at(f, 0)[k] += slide * along[k];
+  }
+  const Trial truth = t;
+  testing::RemoveSamples(t, 0, 220, 299);
+  const double limit_mm = 0.05 * testing::MeasuredDiagonalMm(t);
+  FillOptions rigid, g2021_rigid;
+  rigid.method = "rigid";
+  g2021_rigid.method = "gomes2021_rigid";
+  const FillResult alone = Fill(t, rigid);
+  const std::vector<double>& sigma = alone.report.gaps[0].sigma_mm;  // what each says of itself
+  const std::vector<double> sigma_g = Fill(t, g2021_rigid).report.gaps[0].sigma_mm;
+  ASSERT_EQ(sigma.size(), 80u);
+  ASSERT_EQ(sigma_g.size(), 80u);
+  const FillResult r = Fill(t, Auto("rigid,gomes2021_rigid"));
+  const GapReport& g = r.report.gaps[0];
+  std::size_t left = 0;
+  for (std::size_t f = 220; f <= 299; ++f) {
+    const bool written = r.trial.state_at(f, 0) == SampleState::kFilled;
+    const bool sure = sigma[f - 220] <= limit_mm || sigma_g[f - 220] <= limit_mm;
+    if (!sure) EXPECT_FALSE(written) << "frame " << f << ", σ " << sigma[f - 220] << " and " << sigma_g[f - 220];
+    left += !written;
+  }
+  EXPECT_GT(left, 40u);
+  EXPECT_LT(left, 80u);
+  // And rightly: by the gap's last frame rigid's estimate lies farther from the truth than 10 % of the diagonal.
+  EXPECT_GT(testing::MaxErrorMm(truth, alone.trial, 0, 299, 299), 2.0 * limit_mm);
+  EXPECT_NE(g.reason.find("gomes2021_rigid and rigid filled it, and each one's own σ there puts 2σ beyond 10 % of "
+                          "the measured volume's diagonal"),
+            std::string::npos)
+      << g.reason;
+}
+
+TEST(AutoFill, BetweenMeasuredSamplesACandidatesLargeSigmaDoesNotStopIt) {
+  // The same sliding marker, its gap now in the middle: the guard holds a fill there to the marker's samples on
+  // both sides (its speed rule), and auto's σ bound is for gaps that run to an end. rigid and gomes2021_rigid
+  // agree across the gap although both put 2σ beyond 10 % of the measured volume's diagonal mid-gap, as on the
+  // paper's knock-outs, where the same bound in middle gaps left fills with a median error of 46 mm.
+  Trial t = testing::RigidClusterTrial(400, 5);
+  const Eigen::Vector3d along = Eigen::Vector3d(1.0, -0.5, 0.3).normalized();
+  for (std::size_t f = 0; f < t.frames; ++f) {
+    const double slide = 120.0 * std::sin(2.0 * M_PI * 0.2 * (static_cast<double>(f) - 219.0) / 100.0);
+    for (int k = 0; k < 3; ++k) t.at(f, 0)[k] += slide * along[k];
+  }
+  testing::RemoveSamples(t, 0, 150, 269);
+  const double limit_mm = 0.05 * testing::MeasuredDiagonalMm(t);
+  FillOptions rigid, g2021_rigid;
+  rigid.method = "rigid";
+  g2021_rigid.method = "gomes2021_rigid";
+  const std::vector<double> sigma = Fill(t, rigid).report.gaps[0].sigma_mm;
+  const std::vector<double> sigma_g = Fill(t, g2021_rigid).report.gaps[0].sigma_mm;
+  ASSERT_EQ(sigma.size(), 120u);
+  ASSERT_EQ(sigma_g.size(), 120u);
+  const FillResult r = Fill(t, Auto("rigid,gomes2021_rigid"));
+  std::size_t unsure = 0;
+  for (std::size_t f = 150; f <= 269; ++f) {
+    if (sigma[f - 150] <= limit_mm || sigma_g[f - 150] <= limit_mm) continue;
+    ++unsure;
+    EXPECT_EQ(r.trial.state_at(f, 0), SampleState::kFilled) << "frame " << f;
+  }
+  EXPECT_GT(unsure, 20u);
+  EXPECT_EQ(r.report.gaps[0].status, GapStatus::kFilled) << r.report.gaps[0].reason;
 }
 
 TEST(AutoFill, SaysWhyWhenNoCandidateCanFillAGap) {

@@ -120,12 +120,22 @@ bool RunCandidate(const Candidate& c, Trial& trial, const std::vector<Gap>& gaps
 // paper's knock-outs and raised auto's mean there from 1.89 to 2.19 cm. Capping agreement at it (a candidate
 // expected to be 60 mm off "agreed" with anything within 240 mm) and leaving what nothing corroborates took auto
 // from 780 to 99 implausible samples on the real occlusions, at 1.9 points of coverage (docs/results.md).
+// In a gap that runs to the trial's start or end, the caller does not offer a sample to a candidate whose own σ
+// for it puts 2σ beyond 10 % of the measured volume's diagonal (the guard's rule 6 bound), whatever the partners
+// measured there: that candidate says it may be as far off as a sample outside the volume, the marker's own
+// samples anchor the fill on one side only (the guard's speed rule checks a gap in the middle against both), and
+// a second candidate's agreement does not make it less so (the candidates read the same donors and fail
+// together). Such a candidate still dissents: one more than kDisagreementMm from a lone offered candidate leaves
+// that one with nothing to vouch for it. The guard itself applies the bound only where fewer than three partners
+// are measured: applying it everywhere cost gomes2021 1.0 cm in the middle and 0.65 cm at the ends of the paper's
+// knock-outs, and applying it in auto's middle gaps cost auto 0.08 cm there (docs/results.md). A sample no
+// candidate may write is left (kUnsure).
 // Returns kNone when offered is empty.
 constexpr double kAgreement = 4.0;
 constexpr double kAgreementFloorMm = 5.0;
 constexpr double kDisagreementMm = 100.0;
 constexpr std::size_t kNone = static_cast<std::size_t>(-1), kDisagree = static_cast<std::size_t>(-2),
-                      kUncorroborated = static_cast<std::size_t>(-3);
+                      kUncorroborated = static_cast<std::size_t>(-3), kUnsure = static_cast<std::size_t>(-4);
 std::size_t Consensus(const std::vector<Trial>& filled, const std::vector<std::size_t>& offered, bool vouched,
                       const std::vector<double>& rank, std::size_t f, std::size_t m, double mm_per_unit) {
   if (offered.empty()) return kNone;
@@ -510,7 +520,8 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
   const std::size_t horizon = FramesIn(ctx.options.partnerless_horizon_s, trial.rate);
   // A lone candidate vouches for itself only as far as a second would have to agree with it: 2σ within
   // kDisagreementMm, and within the guard's rule 6 bound on a small volume.
-  const double vouch_sigma_mm = std::min(SigmaLimitMm(input), kDisagreementMm / 2.0);
+  const double sigma_limit_mm = SigmaLimitMm(input);
+  const double vouch_sigma_mm = std::min(sigma_limit_mm, kDisagreementMm / 2.0);
   const std::size_t blend_side = FramesIn(kBlendSeconds / 2.0, trial.rate);
   char horizon_text[32];
   std::snprintf(horizon_text, sizeof horizon_text, "%g", ctx.options.partnerless_horizon_s);
@@ -526,28 +537,61 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
     auto own_sigma = [&](std::size_t c, std::size_t k) {  // its own σ there, else its ranked RMSE
       return std::isfinite(own(c, k)) ? own(c, k) : rank[i][c];
     };
+    const bool one_sided = g.first == 0 || g.last + 1 == trial.frames;  // the marker's samples on one side only
     std::vector<std::size_t> offered;              // the candidates that filled the sample, best-ranked first
+    std::vector<std::size_t> unsure;               // those that filled it but whose own σ there is too large
+    std::vector<std::size_t> dissent;              // of those, the ones far from a lone offered candidate
     std::vector<std::size_t> picks(len, kNone);    // the candidate that writes each frame of the gap
     for (std::size_t f = g.first; f <= g.last; ++f) {
       offered.clear();
-      for (std::size_t c : order[i])
-        if (filled[c].state_at(f, g.marker) == SampleState::kFilled) offered.push_back(c);
+      // In a one-sided gap, a candidate whose own σ there puts 2σ beyond the margin of the measured volume says
+      // it may be as far off as a sample outside it: it offers nothing, however many partners are measured and
+      // whoever agrees with it.
+      unsure.clear();
+      for (std::size_t c : order[i]) {
+        if (filled[c].state_at(f, g.marker) != SampleState::kFilled) continue;
+        (one_sided && own(c, f - g.first) > sigma_limit_mm ? unsure : offered).push_back(c);
+      }
       // Something vouches for a lone candidate's sample: its own σ, where that keeps 2σ within what a second
       // candidate's agreement would allow (vouch_sigma_mm), or the marker's own samples within
       // partnerless_horizon_s (as the guard's rule 4 lets them tie a sample with no partner measured).
-      const bool vouched = offered.size() == 1 && (own(offered.front(), f - g.first) <= vouch_sigma_mm ||
-                                                   FramesToOwnSamples(g, f, trial.frames) <= horizon);
-      const std::size_t pick = Consensus(filled, offered, vouched, rank[i], f, g.marker, mm_per_unit);
-      if (pick == kDisagree || pick == kUncorroborated) {
+      // A candidate too unsure to write still dissents: one more than kDisagreementMm from a lone candidate leaves
+      // it with nothing to vouch for it, as a second candidate that far off would (on the rolling trial pca was
+      // otherwise written alone 700-980 mm from gomes2021_rigid's estimate).
+      dissent.clear();
+      if (offered.size() == 1)
+        for (std::size_t c : unsure) {
+          const double apart = mm_per_unit * (comparators::Position(filled[c], f, g.marker) -
+                                              comparators::Position(filled[offered.front()], f, g.marker))
+                                                 .norm();
+          if (apart > kDisagreementMm) dissent.push_back(c);
+        }
+      const bool vouched = offered.size() == 1 && dissent.empty() &&
+                           (own(offered.front(), f - g.first) <= vouch_sigma_mm ||
+                            FramesToOwnSamples(g, f, trial.frames) <= horizon);
+      std::size_t pick = Consensus(filled, offered, vouched, rank[i], f, g.marker, mm_per_unit);
+      if (pick == kNone && !unsure.empty()) pick = kUnsure;
+      if (pick == kDisagree || pick == kUncorroborated || pick == kUnsure) {
         std::vector<std::string> names;
-        for (std::size_t c : offered) names.push_back(candidates[c].options.method);
+        for (std::size_t c : pick == kUnsure ? unsure : offered) names.push_back(candidates[c].options.method);
+        std::vector<std::string> dissenting;
+        for (std::size_t c : dissent) dissenting.push_back(candidates[c].options.method);
         std::string reason =
-            pick == kUncorroborated
+            pick == kUncorroborated && !dissenting.empty()
+                ? names.front() + " and " + ListOf(dissenting) + " filled it more than 100 mm apart, and neither " +
+                      "can write it: " + ListOf(dissenting) + (dissenting.size() == 1 ? "'s" : "'") +
+                      " own σ there puts 2σ beyond 10 % of the measured volume's diagonal, and nothing else " +
+                      "corroborates " + names.front()
+            : pick == kUncorroborated
                 ? "only " + names.front() +
                       " filled it and nothing corroborates that: no other candidate reached it, " + names.front() +
                       " estimates no error of its own there or one that puts 2σ beyond 100 mm (or beyond 10 % of " +
                       "the measured volume's diagonal), and the marker's own samples are more than " + horizon_text +
                       " s away (partnerless_horizon_s)"
+                : pick == kUnsure
+                ? (names.size() == 1 ? "only " + names.front() + " filled it, and its own σ there puts"
+                                     : ListOf(names) + " filled it, and each one's own σ there puts") +
+                      " 2σ beyond 10 % of the measured volume's diagonal"
                 : ListOf(names) + ", the only candidates that filled it, disagree by more than their expected " +
                       "errors allow";
         std::vector<LeftStretch>& left = ctx.stretches[i];
@@ -556,7 +600,7 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
         else
           left.push_back({f, f, std::move(reason)});
       }
-      if (pick == kNone || pick == kDisagree || pick == kUncorroborated) continue;
+      if (pick == kNone || pick == kDisagree || pick == kUncorroborated || pick == kUnsure) continue;
       picks[f - g.first] = pick;
       if (ctx.chosen[i].empty()) {  // the gap is named after the best-ranked candidate that wrote any of it
         ctx.chosen[i] = candidates[pick].options.method;
