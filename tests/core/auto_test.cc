@@ -95,22 +95,45 @@ TEST(AutoFill, ALoneCandidateWithoutASigmaIsWrittenOnlyWithinTheHorizonOfTheMark
       << g->reason;
 }
 
-TEST(AutoFill, ALoneCandidatesOwnSigmaVouchesOnlyWhileTwoSigmaStaysWithinAgreementsReach) {
-  // M1 slides 120 mm to and fro against the rest of the cluster, so rigid's σ for the gap at the trial's end
-  // grows with the time from the anchor, past the bound (2σ within 100 mm, the most two candidates may lie apart
-  // and agree, or within 10 % of the measured volume's diagonal if that is less) some way beyond the horizon.
-  Trial t = testing::RigidClusterTrial(300, 5);
+// A rigid cluster of five markers whose first, M1, slides 120 mm to and fro against the other four (a marker on
+// another segment than its donors), passing its place in the cluster at frame 219.
+Trial SlidingCluster(std::size_t frames) {
+  Trial t = testing::RigidClusterTrial(frames, 5);
   const Eigen::Vector3d along = Eigen::Vector3d(1.0, -0.5, 0.3).normalized();
   for (std::size_t f = 0; f < t.frames; ++f) {
     const double slide = 120.0 * std::sin(2.0 * M_PI * 0.2 * (static_cast<double>(f) - 219.0) / 100.0);
     for (int k = 0; k < 3; ++k) t.at(f, 0)[k] += slide * along[k];
   }
+  return t;
+}
+
+// What `method` alone says of its error over the first gap of `t` (GapReport::sigma_mm).
+std::vector<double> OwnSigma(const Trial& t, const char* method) {
+  FillOptions o;
+  o.method = method;
+  return Fill(t, o).report.gaps[0].sigma_mm;
+}
+
+// The frames of the first gap of `t` where rigid's and gomes2021_rigid's own σ both put 2σ beyond 10 % of the
+// measured volume's diagonal.
+std::vector<bool> BothUnsure(const Trial& t) {
+  const double limit_mm = 0.05 * testing::MeasuredDiagonalMm(t);
+  const std::vector<double> a = OwnSigma(t, "rigid"), b = OwnSigma(t, "gomes2021_rigid");
+  EXPECT_EQ(a.size(), b.size());
+  std::vector<bool> out(std::min(a.size(), b.size()));
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = a[k] > limit_mm && b[k] > limit_mm;
+  return out;
+}
+
+TEST(AutoFill, ALoneCandidatesOwnSigmaVouchesOnlyWhileTwoSigmaStaysWithinAgreementsReach) {
+  // rigid's σ for M1's gap at the trial's end grows with the time from the anchor, past the bound (2σ within
+  // 100 mm, the most two candidates may lie apart and agree, or within 10 % of the measured volume's diagonal if
+  // that is less) some way beyond the horizon.
+  Trial t = SlidingCluster(300);
   testing::RemoveSamples(t, 0, 220, 299);
   // 2σ within 100 mm, and within the margin of 10 % of the measured volume's diagonal.
   const double limit_mm = std::min(0.05 * testing::MeasuredDiagonalMm(t), 50.0);
-  FillOptions rigid;
-  rigid.method = "rigid";
-  const std::vector<double> sigma = Fill(t, rigid).report.gaps[0].sigma_mm;  // what rigid says of itself
+  const std::vector<double> sigma = OwnSigma(t, "rigid");
   ASSERT_EQ(sigma.size(), 80u);
   const FillResult r = Fill(t, Auto("rigid"));
   const GapReport& g = r.report.gaps[0];
@@ -133,40 +156,29 @@ TEST(AutoFill, ALoneCandidatesOwnSigmaVouchesOnlyWhileTwoSigmaStaysWithinAgreeme
 }
 
 TEST(AutoFill, ACandidateWhoseOwnSigmaPutsTwoSigmaBeyondTheVolumesMarginWritesNoSampleOfAnEndGapThoughAnotherAgrees) {
-  // M1 slides 120 mm to and fro against the rest of the cluster; its gap runs to the trial's end with the four
-  // others measured throughout, so the guard checks every sample against three or more partners and leaves rule 6
-  // (σ) aside. rigid and gomes2021_rigid read the same donors and agree; their own σ grows from the anchor past
-  // the bound, 10 % of the measured volume's diagonal for 2σ, and from there their estimates are not written.
-  Trial t = testing::RigidClusterTrial(300, 5);
-  const Eigen::Vector3d along = Eigen::Vector3d(1.0, -0.5, 0.3).normalized();
-  for (std::size_t f = 0; f < t.frames; ++f) {
-    const double slide = 120.0 * std::sin(2.0 * M_PI * 0.2 * (static_cast<double>(f) - 219.0) / 100.0);
-    for (int k = 0; k < 3; ++k) t.at(f, 0)[k] += slide * along[k];
-  }
+  // M1's gap runs to the trial's end with the four others measured throughout, so the guard checks every sample
+  // against three or more partners and leaves rule 6 (σ) aside. rigid and gomes2021_rigid read the same donors
+  // and agree; their own σ grows from the anchor past the bound, 10 % of the measured volume's diagonal for 2σ,
+  // and from there their estimates are not written.
+  Trial t = SlidingCluster(300);
   const Trial truth = t;
   testing::RemoveSamples(t, 0, 220, 299);
-  const double limit_mm = 0.05 * testing::MeasuredDiagonalMm(t);
-  FillOptions rigid, g2021_rigid;
-  rigid.method = "rigid";
-  g2021_rigid.method = "gomes2021_rigid";
-  const FillResult alone = Fill(t, rigid);
-  const std::vector<double>& sigma = alone.report.gaps[0].sigma_mm;  // what each says of itself
-  const std::vector<double> sigma_g = Fill(t, g2021_rigid).report.gaps[0].sigma_mm;
-  ASSERT_EQ(sigma.size(), 80u);
-  ASSERT_EQ(sigma_g.size(), 80u);
+  const std::vector<bool> unsure = BothUnsure(t);
+  ASSERT_EQ(unsure.size(), 80u);
   const FillResult r = Fill(t, Auto("rigid,gomes2021_rigid"));
   const GapReport& g = r.report.gaps[0];
   std::size_t left = 0;
   for (std::size_t f = 220; f <= 299; ++f) {
     const bool written = r.trial.state_at(f, 0) == SampleState::kFilled;
-    const bool sure = sigma[f - 220] <= limit_mm || sigma_g[f - 220] <= limit_mm;
-    if (!sure) EXPECT_FALSE(written) << "frame " << f << ", σ " << sigma[f - 220] << " and " << sigma_g[f - 220];
+    if (unsure[f - 220]) EXPECT_FALSE(written) << "frame " << f;
     left += !written;
   }
   EXPECT_GT(left, 40u);
   EXPECT_LT(left, 80u);
   // And rightly: by the gap's last frame rigid's estimate lies farther from the truth than 10 % of the diagonal.
-  EXPECT_GT(testing::MaxErrorMm(truth, alone.trial, 0, 299, 299), 2.0 * limit_mm);
+  FillOptions rigid;
+  rigid.method = "rigid";
+  EXPECT_GT(testing::MaxErrorMm(truth, Fill(t, rigid).trial, 0, 299, 299), 0.1 * testing::MeasuredDiagonalMm(t));
   EXPECT_NE(g.reason.find("gomes2021_rigid and rigid filled it, and each one's own σ there puts 2σ beyond 10 % of "
                           "the measured volume's diagonal"),
             std::string::npos)
@@ -178,25 +190,14 @@ TEST(AutoFill, BetweenMeasuredSamplesACandidatesLargeSigmaDoesNotStopIt) {
   // both sides (its speed rule), and auto's σ bound is for gaps that run to an end. rigid and gomes2021_rigid
   // agree across the gap although both put 2σ beyond 10 % of the measured volume's diagonal mid-gap, as on the
   // paper's knock-outs, where the same bound in middle gaps left fills with a median error of 46 mm.
-  Trial t = testing::RigidClusterTrial(400, 5);
-  const Eigen::Vector3d along = Eigen::Vector3d(1.0, -0.5, 0.3).normalized();
-  for (std::size_t f = 0; f < t.frames; ++f) {
-    const double slide = 120.0 * std::sin(2.0 * M_PI * 0.2 * (static_cast<double>(f) - 219.0) / 100.0);
-    for (int k = 0; k < 3; ++k) t.at(f, 0)[k] += slide * along[k];
-  }
+  Trial t = SlidingCluster(400);
   testing::RemoveSamples(t, 0, 150, 269);
-  const double limit_mm = 0.05 * testing::MeasuredDiagonalMm(t);
-  FillOptions rigid, g2021_rigid;
-  rigid.method = "rigid";
-  g2021_rigid.method = "gomes2021_rigid";
-  const std::vector<double> sigma = Fill(t, rigid).report.gaps[0].sigma_mm;
-  const std::vector<double> sigma_g = Fill(t, g2021_rigid).report.gaps[0].sigma_mm;
-  ASSERT_EQ(sigma.size(), 120u);
-  ASSERT_EQ(sigma_g.size(), 120u);
+  const std::vector<bool> unsure_frames = BothUnsure(t);
+  ASSERT_EQ(unsure_frames.size(), 120u);
   const FillResult r = Fill(t, Auto("rigid,gomes2021_rigid"));
   std::size_t unsure = 0;
   for (std::size_t f = 150; f <= 269; ++f) {
-    if (sigma[f - 150] <= limit_mm || sigma_g[f - 150] <= limit_mm) continue;
+    if (!unsure_frames[f - 150]) continue;
     ++unsure;
     EXPECT_EQ(r.trial.state_at(f, 0), SampleState::kFilled) << "frame " << f;
   }
