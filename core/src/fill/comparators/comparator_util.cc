@@ -116,17 +116,17 @@ std::vector<double> SelfCheckSigma(
   return sigma;
 }
 
+void ExtendLeft(std::vector<LeftStretch>& left, std::size_t frame, std::string reason) {
+  if (!left.empty() && left.back().last + 1 == frame && left.back().reason == reason)
+    left.back().last = frame;
+  else
+    left.push_back({frame, frame, std::move(reason)});
+}
+
 void LeaveWithReason(MethodContext& ctx, std::size_t i, const std::vector<bool>& left, const std::string& reason) {
   const Gap& g = ctx.gaps[i];
-  std::vector<LeftStretch>& stretches = ctx.stretches[i];
-  for (std::size_t k = 0; k < g.length() && k < left.size(); ++k) {
-    if (!left[k]) continue;
-    const std::size_t f = g.first + k;
-    if (!stretches.empty() && stretches.back().last + 1 == f && stretches.back().reason == reason)
-      stretches.back().last = f;
-    else
-      stretches.push_back({f, f, reason});
-  }
+  for (std::size_t k = 0; k < g.length() && k < left.size(); ++k)
+    if (left[k]) ExtendLeft(ctx.stretches[i], g.first + k, reason);
 }
 
 void RefuseWhereSelfCheckFails(MethodContext& ctx, std::size_t i, const std::vector<double>& sigma,
