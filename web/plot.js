@@ -1,7 +1,8 @@
 // The selected marker's X, Y and Z over time: measured samples as a line in one colour, filled samples in the
 // filled colour, the gap regions shaded (red while missing, orange once filled), and around each filled sample
 // whose method estimated its error a band of ±2σ (σ: the 1-σ distance from the truth in mm, the report's
-// sigmaMm, drawn on each axis as it is: a conservative band, since one axis's share of a distance is smaller). Canvas only; the visible range
+// sigmaMm, drawn on each axis as it is: a conservative band, since one axis's share of a distance is smaller). A
+// band wider than the samples' own span is cut at the panel's edge, which says so. Canvas only; the visible range
 // can be the whole trial or a window around a gap.
 import { prepareCanvas, niceStep } from './canvas.js';
 
@@ -22,7 +23,9 @@ export function createPlot(container, colours) {
   let frame = 0;
   let uncertainty = [], unitsPerMm = 1;   // [{marker, first, sigmaMm}] of the last fill; trial units per mm
   let sigma = null;                       // the selected marker's σ per frame (trial units), NaN where unknown
-  const stats = { lastDrawMs: 0, draws: 0, bandSamples: 0 };
+  // bandClipped: frames shown whose band runs past a panel's edge; axisRanges: the values at each panel's top and
+  // bottom margins, [low, high] per axis.
+  const stats = { lastDrawMs: 0, draws: 0, bandSamples: 0, bandClipped: 0, axisRanges: [null, null, null] };
 
   function sigmaOf(m) {
     if (!data || m < 0 || !uncertainty.some((g) => g.marker === m)) return null;
@@ -57,19 +60,36 @@ export function createPlot(container, colours) {
     const panelH = (h - TOP - BOTTOM - 2 * GAP) / 3;
     // Sample stride: at most about 2 samples per pixel (min/max preserved by drawing every sample when dense is cheap).
     const step = Math.max(1, Math.floor((hi - lo) / ((w - LEFT) * 2)));
-    let band = 0;
-    for (let axis = 0; axis < 3; axis++) {
-      const y0 = TOP + axis * (panelH + GAP);
-      let vmin = Infinity, vmax = -Infinity;
+    // The samples set each panel's range; the band widens it by at most the marker's largest motion on any axis
+    // on each side, so a σ far larger than the motion (a fill nothing holds) cannot flatten the curves. Beyond
+    // that the band is cut at the panel's edge and the panel says so.
+    const ranges = [0, 1, 2].map((axis) => {
+      let smin = Infinity, smax = -Infinity, bmin = Infinity, bmax = -Infinity;
       for (let f = lo; f <= hi; f++) {
         const v = points[(f * markers + marker) * 3 + axis];
         if (Number.isNaN(v)) continue;
         const e = sigma && states[f * markers + marker] === 2 && Number.isFinite(sigma[f]) ? 2 * sigma[f] : 0;
-        if (v - e < vmin) vmin = v - e;
-        if (v + e > vmax) vmax = v + e;
+        smin = Math.min(smin, v); smax = Math.max(smax, v);
+        bmin = Math.min(bmin, v - e); bmax = Math.max(bmax, v + e);
       }
-      if (!Number.isFinite(vmin)) { vmin = 0; vmax = 1; }
+      return [smin, smax, bmin, bmax];
+    });
+    const reach = Math.max(...ranges.map(([smin, smax]) => (Number.isFinite(smin) ? smax - smin : 0)));
+    ranges.forEach((r, axis) => {
+      const [smin, smax, bmin, bmax] = r;
+      let vmin = smin, vmax = smax;
+      if (!Number.isFinite(vmin)) { vmin = 0; vmax = 1; } else {
+        vmin = Math.max(bmin, vmin - reach);
+        vmax = Math.min(bmax, vmax + reach);
+      }
       if (vmax - vmin < 1e-9) { vmin -= 1; vmax += 1; }
+      ranges[axis] = [vmin, vmax];
+    });
+    let band = 0;
+    const clipped = new Uint8Array(sigma ? hi - lo + 1 : 0);  // frames whose band is cut at a panel's edge
+    for (let axis = 0; axis < 3; axis++) {
+      const y0 = TOP + axis * (panelH + GAP);
+      let [vmin, vmax] = ranges[axis];
       const pad = (vmax - vmin) * 0.06;
       vmin -= pad; vmax += pad;
       const yOf = (v) => y0 + panelH - ((v - vmin) / (vmax - vmin)) * panelH;
@@ -88,7 +108,22 @@ export function createPlot(container, colours) {
       }
       ctx.strokeStyle = '#d9dde3';
       ctx.strokeRect(LEFT + 0.5, y0 + 0.5, w - LEFT - RIGHT - 1, panelH - 1);
-      if (sigma) band += drawBand(axis, lo, hi, step, yOf);
+      if (sigma) {
+        ctx.save();
+        ctx.beginPath();
+        ctx.rect(LEFT, y0, w - LEFT - RIGHT, panelH);
+        ctx.clip();
+        const drawn = drawBand(axis, lo, hi, step, yOf, vmin, vmax, clipped);
+        ctx.restore();
+        band += drawn.samples;
+        if (drawn.clipped) {
+          ctx.fillStyle = '#b35c00';
+          ctx.textAlign = 'right';
+          ctx.fillText('±2σ beyond the plot', w - RIGHT - 6, y0 + 12);
+          ctx.textAlign = 'left';
+        }
+      }
+      stats.axisRanges[axis] = [vmin + pad, vmax - pad];
       // Lines: measured, then filled (each segment takes the colour of its later sample's state, so a filled run
       // is drawn joined to the measured samples on both sides).
       for (const want of [0, 2]) {
@@ -125,16 +160,19 @@ export function createPlot(container, colours) {
     for (let f = Math.ceil(lo / stepF) * stepF; f <= hi; f += stepF) ctx.fillText(String(f + data.firstFrame), xOf(f) - 8, h - 5);
     ctx.fillText(data.units, 6, h - 5);
     stats.bandSamples = band / 3;
+    stats.bandClipped = clipped.reduce((n, c) => n + c, 0);
     placePlayhead();
     stats.lastDrawMs = performance.now() - t0;
     stats.draws++;
   }
 
-  // The ±2σ band of each run of filled samples with a σ, as one filled polygon per run; returns the samples drawn.
-  function drawBand(axis, lo, hi, step, yOf) {
+  // The ±2σ band of each run of filled samples with a σ, as one filled polygon per run (the caller clips it to the
+  // panel). Returns the samples drawn and whether some band ran past [low, high], marking those frames in
+  // `clipped` (index f − lo).
+  function drawBand(axis, lo, hi, step, yOf, low, high, clipped) {
     const { points, states, markers } = data;
     const has = (f) => states[f * markers + marker] === 2 && Number.isFinite(sigma[f]) && !Number.isNaN(points[(f * markers + marker) * 3]);
-    let drawn = 0;
+    let drawn = 0, any = false;
     ctx.fillStyle = 'rgba(232,119,14,0.28)';
     for (let f = lo; f <= hi;) {
       if (!has(f)) { f++; continue; }
@@ -147,8 +185,10 @@ export function createPlot(container, colours) {
       ctx.closePath();
       ctx.fill();
       drawn += run.length;
+      for (const g of run)
+        if (v(g) + 2 * sigma[g] > high || v(g) - 2 * sigma[g] < low) { clipped[g - lo] = 1; any = true; }
     }
-    return drawn;
+    return { samples: drawn, clipped: any };
   }
 
   function placePlayhead() {

@@ -235,11 +235,12 @@ test('a fill whose gaps carry σ: a ±2σ band in the plot, the gap coloured by 
     window.gapfill.selectMarker(4);
     window.gapfill.setFrame(100);
     const v = window.gapfill.views;
-    return { band: v.plot.stats.bandSamples, colours: v.timeline.filledColours(), legend: !document.getElementById('error-legend').hidden,
+    return { band: v.plot.stats.bandSamples, clipped: v.plot.stats.bandClipped, colours: v.timeline.filledColours(), legend: !document.getElementById('error-legend').hidden,
       legendText: document.getElementById('error-legend').textContent,
       cells: [...document.querySelectorAll('#report tbody td')].map((td) => td.textContent) };
   })()`);
   assert.equal(st.band, 40, 'every filled sample of the gap has its band');
+  assert.equal(st.clipped, 0, 'a band narrower than the motion is drawn whole');
   // RMS of σ = 1 + 20 u (1 − u) over the gap: 4.6 mm, in the 2–5 mm bin.
   assert.deepEqual(st.colours, [{ marker: 4, first: 80, last: 119, colour: '#91cf60' }]);
   assert.ok(st.legend, 'the legend is shown');
@@ -251,6 +252,44 @@ test('a fill whose gaps carry σ: a ±2σ band in the plot, the gap coloured by 
   await page.evaluate(`window.gapfill.showLoaded((${rigidTrialWithLinks.toString()})())`);
   assert.equal(await page.evaluate(() => window.gapfill.views.plot.stats.bandSamples), 0);
   assert.equal(await page.evaluate(() => document.getElementById('error-legend').hidden), true);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('a band far wider than the motion is cut at the panel edge: the curves keep their scale', async () => {
+  // The rolling trial's natural gaps give gomes2021 samples a σ of 17.9 m over a motion of a few hundred mm; a
+  // range stretched to ±2σ would draw every curve as a flat line.
+  const { page, context, errors } = await openPage(env.browser, `${env.server.url}index.html`);
+  const st = await page.evaluate(`(() => {
+    const { loaded, filled } = (${filledWithSigma.toString()})((${rigidTrialWithLinks.toString()})());
+    const sigma = filled.report.gaps[0].sigmaMm;
+    for (let k = 15; k < 25; k++) sigma[k] = 1.79e4;
+    window.gapfill.showLoaded(loaded);
+    window.gapfill.showFilled(filled);
+    window.gapfill.selectMarker(4);
+    window.gapfill.setFrame(100);
+    const n = 9, points = filled.points, spans = [];
+    for (let a = 0; a < 3; a++) {
+      let lo = Infinity, hi = -Infinity;
+      for (let f = 0; f < points.length / (3 * n); f++) { const v = points[(f * n + 4) * 3 + a]; if (v < lo) lo = v; if (v > hi) hi = v; }
+      spans.push([lo, hi]);
+    }
+    const v = window.gapfill.views;
+    return { band: v.plot.stats.bandSamples, clipped: v.plot.stats.bandClipped, ranges: v.plot.stats.axisRanges, spans };
+  })()`);
+  // The marker's largest motion on any axis: how far beyond its samples a panel may reach for the band.
+  const reach = Math.max(...st.spans.map(([lo, hi]) => hi - lo));
+  assert.ok(reach > 10, `the marker moves (${reach})`);
+  for (let a = 0; a < 3; a++) {
+    const [lo, hi] = st.spans[a];
+    assert.ok(st.ranges[a][0] >= lo - reach - 1e-6 && st.ranges[a][1] <= hi + reach + 1e-6,
+      `axis ${a}: the panel shows ${st.ranges[a]}, within ${reach} of the samples' ${lo}..${hi}`);
+    assert.ok(st.ranges[a][0] <= lo && st.ranges[a][1] >= hi, `axis ${a}: every sample is inside the panel`);
+  }
+  assert.equal(st.band, 40, 'every filled sample of the gap still has its band');
+  assert.equal(st.clipped, 10, 'the ten frames whose 2σ exceeds the panel are the ones cut');
+  await page.waitForTimeout(200);
+  await screenshot(page, 'filled-band-clipped');
   assert.deepEqual(errors, []);
   await context.close();
 });
