@@ -274,6 +274,35 @@ TEST(GuardedFill, AMarkerSeenOnTooFewFramesIsFilledOnlyWithinTheHorizonHoweverSm
       << r.report.gaps[0].reason;
 }
 
+TEST(GuardedFill, NamesEachReasonOnceWithEveryStretchItLeft) {
+  // A method that writes the truth with two 8 mm steps in it (frames 450–469 and 520–539 raised): four jumps,
+  // so four holes of two frames, all for the same reason, which the gap's reason names once.
+  const Trial truth = Body();
+  Trial input = truth;
+  Remove(input, kX, kGapFirst, kGapLast);
+  const FillMethod stepped = [&truth](Trial& out, MethodContext& ctx) {
+    for (const Gap& g : ctx.gaps)
+      for (std::size_t f = g.first; f <= g.last; ++f) {
+        const double* q = truth.at(f, g.marker);
+        double* p = out.at(f, g.marker);
+        for (int k = 0; k < 3; ++k) p[k] = q[k];
+        if ((450 <= f && f <= 469) || (520 <= f && f <= 539)) p[1] += 8.0;
+        out.state[out.sample(f, g.marker)] = SampleState::kFilled;
+      }
+  };
+  const FillResult r = GuardedFill(input, FillOptions{}, {}, nullptr, stepped);
+  const GapReport& x = r.report.gaps[0];
+  ASSERT_EQ(x.left.size(), 4u);
+  const std::size_t holes[4][2] = {{449, 450}, {469, 470}, {519, 520}, {539, 540}};
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(x.left[k].first, holes[k][0]);
+    EXPECT_EQ(x.left[k].last, holes[k][1]);
+    EXPECT_EQ(x.left[k].reason, x.left[0].reason);
+  }
+  EXPECT_EQ(x.status, GapStatus::kPartlyFilled);
+  EXPECT_EQ(x.reason, "frames 449-450, 469-470, 519-520 and 539-540: " + x.left[0].reason);
+}
+
 TEST(BeyondTheData, MarksWhatNoFillMayWriteWhateverItsEstimate) {
   FillOptions options;  // partnerless_horizon_s = 0.2 (20 frames), dropout_interpolation_s = 0.1 (10 frames)
   auto marked = [](const std::vector<std::uint8_t>& beyond, std::size_t m, std::size_t first, std::size_t last) {

@@ -90,7 +90,9 @@ struct GapReport {
   std::string method;               // the method that filled it ("auto" reports the one it chose)
   GapStatus status = GapStatus::kNotFilled;
   std::size_t filled_samples = 0;
-  std::string reason;               // why it is not (fully) filled, every stretch left named; empty when filled
+  // Why it is not (fully) filled: each reason once, after every stretch it left ("frames 442-445 and 463-464: …");
+  // empty when filled. `left` has the stretches one by one.
+  std::string reason;
   std::vector<LeftStretch> left;    // the stretches left missing, in frame order; empty when filled
   double estimated_error_mm = std::numeric_limits<double>::quiet_NaN();  // auto: expected RMSE; NaN otherwise
   // The method's own estimate of each filled sample's error: one value per frame of the gap (index f - gap.first),

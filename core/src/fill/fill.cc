@@ -3,6 +3,7 @@
 // frames were left and why, cancellation leaves the input unchanged.
 #include "gapfill/fill.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 
@@ -22,6 +23,31 @@ std::string Join(const std::vector<std::string>& parts, const std::string& sep) 
   std::string out;
   for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? sep : "") + parts[i];
   return out;
+}
+
+// A gap's reason from its stretches left: each reason once, in the order it first applies, after every stretch it
+// left ("frames 449-450, 469-470 and 519-520: …"), the reasons joined by "; ".
+std::string LeftReasons(const std::vector<LeftStretch>& left) {
+  std::vector<std::pair<const std::string*, std::vector<const LeftStretch*>>> by_reason;
+  for (const LeftStretch& s : left) {
+    auto it = std::find_if(by_reason.begin(), by_reason.end(), [&](const auto& e) { return *e.first == s.reason; });
+    if (it == by_reason.end()) it = by_reason.insert(by_reason.end(), {&s.reason, {}});
+    it->second.push_back(&s);
+  }
+  std::vector<std::string> parts;
+  for (const auto& [reason, stretches] : by_reason) {
+    std::vector<std::string> spans;
+    for (const LeftStretch* s : stretches)
+      spans.push_back(std::to_string(s->first) + (s->last > s->first ? "-" + std::to_string(s->last) : ""));
+    const bool one_frame = spans.size() == 1 && stretches[0]->first == stretches[0]->last;
+    std::string list = spans.back();
+    if (spans.size() > 1) {
+      spans.pop_back();
+      list = Join(spans, ", ") + " and " + list;
+    }
+    parts.push_back((one_frame ? "frame " : "frames ") + list + ": " + *reason);
+  }
+  return Join(parts, "; ");
 }
 
 }  // namespace
@@ -167,9 +193,7 @@ FillResult GuardedFill(const Trial& input, const FillOptions& options, const Pro
     if (r.status == GapStatus::kNotFilled && r.left.size() == 1) {
       r.reason = r.left.front().reason;
     } else {
-      for (const LeftStretch& s : r.left)
-        r.reason += (r.reason.empty() ? "" : "; ") + std::string("frames ") + std::to_string(s.first) +
-                    (s.last > s.first ? "-" + std::to_string(s.last) : "") + ": " + s.reason;
+      r.reason = LeftReasons(r.left);
     }
     report.samples_filled += r.filled_samples;
     report.gaps.push_back(std::move(r));
