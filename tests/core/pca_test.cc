@@ -151,6 +151,52 @@ TEST(PcaFill, LeavesFramesWhereItsOwnSigmaPutsTwoSigmaBeyondTheVolumesMarginThou
   EXPECT_EQ(q.report.gaps[0].status, GapStatus::kFilled) << q.report.gaps[0].reason;
 }
 
+// Four markers moving independently and smoothly while the group travels 0.5 m/s along each axis; the first is
+// missing for 0.6 s, and `shift` moves the whole trial by that much along each axis.
+Trial FourIndependentMarkers(double shift) {
+  Trial t = MakeEmptyTrial({"T", "A", "B", "C"}, 600, 100.0, Units::kMillimetres);
+  const double place[4][3] = {{0, 0, 1000}, {150, 20, 1000}, {-40, 160, 1050}, {30, -120, 900}};
+  for (std::size_t f = 0; f < t.frames; ++f) {
+    const double s = static_cast<double>(f) / 100.0;
+    for (std::size_t m = 0; m < 4; ++m) {
+      const double k_m = static_cast<double>(m);
+      for (int k = 0; k < 3; ++k)
+        t.at(f, m)[k] = place[m][k] + 40.0 * std::sin(0.7 * s * (1 + k_m) + 1.3 * k + k_m) +
+                        25.0 * std::cos(1.9 * s * (k + 1) + 0.4 * k_m) + shift + 500.0 * s;
+      t.state[t.sample(f, m)] = SampleState::kMeasured;
+    }
+  }
+  testing::RemoveSamples(t, 0, 250, 309);
+  return t;
+}
+
+TEST(PcaFill, ItsSigmaDoesNotFollowTheLastBitsOfTheArithmetic) {
+  // Three neighbours: their offsets from their centroid have six degrees of freedom, which the kept components
+  // span, so every posture lies in the N₀ subspace and its distance from it is rounding. The same trial anywhere
+  // in the room must get the same σ and the same samples (it did not when that rounding scaled σ: up to 2.2 times
+  // σ_train at one place, none at another).
+  const FillResult a = Fill(FourIndependentMarkers(0.0), Pca());
+  const GapReport& ga = a.report.gaps[0];
+  ASSERT_EQ(ga.sigma_mm.size(), 60u);
+  ASSERT_GT(ga.filled_samples, 40u);
+  for (double shift : {1234.567, -3000.1}) {
+    const FillResult b = Fill(FourIndependentMarkers(shift), Pca());
+    const GapReport& gb = b.report.gaps[0];
+    ASSERT_EQ(gb.sigma_mm.size(), 60u);
+    EXPECT_EQ(gb.filled_samples, ga.filled_samples) << shift;
+    for (std::size_t k = 0; k < 60; ++k) {
+      const std::size_t f = 250 + k;
+      EXPECT_EQ(b.trial.state_at(f, 0), a.trial.state_at(f, 0)) << "shift " << shift << ", frame " << f;
+      if (std::isnan(ga.sigma_mm[k])) {
+        EXPECT_TRUE(std::isnan(gb.sigma_mm[k])) << "shift " << shift << ", frame " << f;
+        continue;
+      }
+      EXPECT_NEAR(gb.sigma_mm[k], ga.sigma_mm[k], 1e-6 * ga.sigma_mm[k]) << "shift " << shift << ", frame " << f;
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(b.trial.at(f, 0)[c] - shift, a.trial.at(f, 0)[c], 1e-6) << "shift " << shift << ", frame " << f;
+    }
+  }
+}
+
 TEST(PcaFill, WorksInMetresAsInMillimetres) {
   Trial mm = testing::LowRankTrial(300, 8, 3);
   testing::RemoveSamples(mm, 3, 100, 149);

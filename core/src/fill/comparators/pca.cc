@@ -44,6 +44,12 @@ constexpr double kWeightScaleMm = 200.0;    // σ of the distance weights (the a
 constexpr double kMissingMarkerWeight = 0.02;  // weight of the gapped marker's own columns (MMweight)
 constexpr double kDistalThreshold = 0.5;    // relative to the mean distance to all markers (DistalThreshold)
 constexpr std::size_t kMinTrainingFrames = 10;  // fewer complete frames give no usable covariance
+// Where V₀ spans every posture the neighbours can take (their offsets from their own centroid lose three degrees of
+// freedom, so a few components often span the rest), a row's distance from the N₀ subspace is rounding, of order
+// 1e-15 of the row's norm; a posture that the measurement error alone moves off it lies more than 1e-4 away. Below
+// this share of the training rows' RMS norm a distance is taken as rounding, so that σ does not follow the last
+// bits of the arithmetic (they differ between builds, and with the position of the trial in the room).
+constexpr double kRoundingShare = 1e-9;
 
 // The columns of the leading eigenvectors of a covariance matrix, largest eigenvalue first, and the square roots of
 // all its eigenvalues in the same order (the singular values of the data over √(rows − 1)).
@@ -204,20 +210,21 @@ void FillPca(Trial& trial, MethodContext& ctx) {
       const Eigen::RowVector3d x = m0 * to_target;
       return Eigen::Vector3d((mean.head<3>() + x.cwiseQuotient(scale.head<3>())).transpose());
     };
-    auto off_subspace = [&](const Eigen::RowVectorXd& m0) {
-      return std::sqrt(std::max(0.0, m0.squaredNorm() - (m0 * v0).squaredNorm()));  // V₀'s columns: orthonormal
+    auto off_subspace = [&](const Eigen::RowVectorXd& m0) {  // as the difference itself: |m0|² − |m0 V₀|² cancels
+      return (m0 - (m0 * v0) * v0.transpose()).norm();
     };
-    double missed = 0.0, residual = 0.0;
+    double missed = 0.0, residual = 0.0, norm = 0.0;
     for (Eigen::Index r = 0; r < n_rows.rows(); ++r) {
       Eigen::RowVectorXd m0 = (n_rows.row(r) - mean_zeroed).cwiseProduct(scale);
       m0.head<3>().setZero();
       missed += (reconstruct(m0) - n_rows.row(r).head<3>().transpose()).squaredNorm();
       const double r0 = off_subspace(m0);
       residual += r0 * r0;
+      norm += m0.squaredNorm();
     }
     const double rows = static_cast<double>(n_rows.rows());
     const double sigma_train_mm = std::sqrt(missed / rows) * MillimetresPerUnit(trial.units);
-    const double residual_rms = std::sqrt(residual / rows);
+    const double residual_rms = std::max(std::sqrt(residual / rows), kRoundingShare * std::sqrt(norm / rows));
     for (std::size_t gap_index : gaps_of[target]) {
       const Gap& g = ctx.gaps[gap_index];
       std::vector<double>& sigma_mm = ctx.sigma_mm[gap_index];
