@@ -126,3 +126,15 @@ for (const relative of ['formats/c3dorg_s01_Eb015pr_intel_real.c3d', 'text/mac_c
     for (const { name } of core.methods()) if (!compareFill(t, relative, name)) break;
   });
 }
+
+// A recording with natural gaps: 2305 frames × 68 markers, 215 gaps, markers hidden for seconds. The comparators fill
+// it in the page as the CLI does. gomes2021 and gomes2021_rigid (and auto, whose candidate gomes2021_rigid is) are
+// not compared here: where their principles saturate, their passes amplify the last bits of the arithmetic, which
+// differ between the builds (docs/algorithm.md, "The loop").
+const ROLLING = 'formats/numediart_qualisys_rolling_real_gaps.c3d';
+test(`${ROLLING}: linear, spline, pattern, rigid and pca fill exactly what the native CLI fills, within 1e-6 mm`, (t) => {
+  if (!sharedFile(ROLLING)) return t.skip(`SKIPPED: ../shared/data not found (bare clone); needs ${ROLLING}`);
+  if (!fs.existsSync(nativeCli)) return t.skip(noCli);
+  if (!cliFills()) return t.skip('SKIPPED: the native CLI has no `fill` command yet');
+  for (const name of ['linear', 'spline', 'pattern', 'rigid', 'pca']) if (!compareFill(t, ROLLING, name)) break;
+});
