@@ -2,8 +2,8 @@
 // filled colour, the gap regions shaded (red while missing, orange once filled), and around each filled sample
 // whose method estimated its error a band of ±2σ (σ: the 1-σ distance from the truth in mm, the report's
 // sigmaMm, drawn on each axis as it is: a conservative band, since one axis's share of a distance is smaller). A
-// band wider than the samples' own span is cut at the panel's edge, which says so. Canvas only; the visible range
-// can be the whole trial or a window around a gap.
+// band reaching farther beyond the samples than the marker's largest motion on any axis is cut at the panel's
+// edge, which says so. Canvas only; the visible range can be the whole trial or a window around a gap.
 import { prepareCanvas, niceStep } from './canvas.js';
 
 const AXES = ['X', 'Y', 'Z'];

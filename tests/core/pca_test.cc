@@ -192,7 +192,8 @@ TEST(PcaFill, ItsSigmaDoesNotFollowTheLastBitsOfTheArithmetic) {
         continue;
       }
       EXPECT_NEAR(gb.sigma_mm[k], ga.sigma_mm[k], 1e-6 * ga.sigma_mm[k]) << "shift " << shift << ", frame " << f;
-      for (int c = 0; c < 3; ++c) EXPECT_NEAR(b.trial.at(f, 0)[c] - shift, a.trial.at(f, 0)[c], 1e-6) << "shift " << shift << ", frame " << f;
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(b.trial.at(f, 0)[c] - shift, a.trial.at(f, 0)[c], 1e-6) << "shift " << shift << ", frame " << f;
     }
   }
 }
