@@ -46,9 +46,9 @@ constexpr double kDistalThreshold = 0.5;    // relative to the mean distance to 
 constexpr std::size_t kMinTrainingFrames = 10;  // fewer complete frames give no usable covariance
 // Where V₀ spans every posture the neighbours can take (their offsets from their own centroid lose three degrees of
 // freedom, so a few components often span the rest), a row's distance from the N₀ subspace is rounding, of order
-// 1e-15 of the row's norm; a posture that the measurement error alone moves off it lies more than 1e-4 away. Below
-// this share of the training rows' RMS norm a distance is taken as rounding, so that σ does not follow the last
-// bits of the arithmetic (they differ between builds, and with the position of the trial in the room).
+// 1e-15 of the row's norm; where V₀ does not span them, the rows lie of order 1e-2 of it away (real recordings).
+// Below this share of the training rows' RMS norm a distance is taken as rounding, so that σ does not follow the
+// last bits of the arithmetic (they differ between builds, and with the position of the trial in the room).
 constexpr double kRoundingShare = 1e-9;
 
 // The columns of the leading eigenvectors of a covariance matrix, largest eigenvalue first, and the square roots of
