@@ -594,7 +594,7 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
                       " 2σ beyond 10 % of the measured volume's diagonal"
                 : ListOf(names) + ", the only candidates that filled it, disagree by more than their expected " +
                       "errors allow";
-        comparators::ExtendLeft(ctx.stretches[i], f, std::move(reason));
+        ExtendLeft(ctx.stretches[i], f, std::move(reason));
       }
       if (pick == kNone || pick == kDisagree || pick == kUncorroborated || pick == kUnsure) continue;
       picks[f - g.first] = pick;

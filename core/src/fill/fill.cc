@@ -181,11 +181,7 @@ FillResult GuardedFill(const Trial& input, const FillOptions& options, const Pro
         continue;
       }
       if (!r.sigma_mm.empty()) r.sigma_mm[f - g.first] = std::numeric_limits<double>::quiet_NaN();
-      std::string reason = why(f);
-      if (!r.left.empty() && r.left.back().last + 1 == f && r.left.back().reason == reason)
-        r.left.back().last = f;
-      else
-        r.left.push_back({f, f, std::move(reason)});
+      ExtendLeft(r.left, f, why(f));
     }
     r.status = r.filled_samples == g.length() ? GapStatus::kFilled
                : r.filled_samples == 0        ? GapStatus::kNotFilled

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -240,6 +241,13 @@ std::size_t FramesIn(double seconds, double rate) {
 
 std::size_t FramesToOwnSamples(const Gap& g, std::size_t f, std::size_t frames) {
   return std::min(g.first > 0 ? f - g.first + 1 : frames, g.last + 1 < frames ? g.last + 1 - f : frames);
+}
+
+void ExtendLeft(std::vector<LeftStretch>& left, std::size_t frame, std::string reason) {
+  if (!left.empty() && left.back().last + 1 == frame && left.back().reason == reason)
+    left.back().last = frame;
+  else
+    left.push_back({frame, frame, std::move(reason)});
 }
 
 std::string LeftCodeText(LeftCode code, const FillOptions& o) {

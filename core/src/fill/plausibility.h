@@ -77,6 +77,11 @@ std::vector<std::uint8_t> BeyondTheData(const Trial& input, const FillOptions& o
 // The reason text of a code (kMethod has none: the method's reason is used).
 std::string LeftCodeText(LeftCode code, const FillOptions& options);
 
+// Appends `frame`, left for `reason`, to `left` (stretches in frame order): it extends the last stretch when that
+// ends on the frame before with the same reason, and starts a new one otherwise. Fill()'s report, auto and the
+// comparators build their stretches with it.
+void ExtendLeft(std::vector<LeftStretch>& left, std::size_t frame, std::string reason);
+
 // Applies the rules above to `out` (the method's result, its missing samples' states kFilled or kMissing and its
 // measured samples those of `input`). `sigma_mm[i]` is the method's σ for the samples of `gaps[i]`
 // (MethodContext::sigma_mm: empty, or one value in mm per frame of the gap, NaN where it estimated none); both are

@@ -8,6 +8,7 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
+#include "fill/plausibility.h"
 #include "fill/running_stats.h"
 
 namespace gapfill::comparators {
@@ -114,13 +115,6 @@ std::vector<double> SelfCheckSigma(
   if (checked == 0) return sigma;
   for (std::size_t k = 0; k < length; ++k) sigma[k] = std::sqrt(squared[k] / static_cast<double>(checked));
   return sigma;
-}
-
-void ExtendLeft(std::vector<LeftStretch>& left, std::size_t frame, std::string reason) {
-  if (!left.empty() && left.back().last + 1 == frame && left.back().reason == reason)
-    left.back().last = frame;
-  else
-    left.push_back({frame, frame, std::move(reason)});
 }
 
 void LeaveWithReason(MethodContext& ctx, std::size_t i, const std::vector<bool>& left, const std::string& reason) {

@@ -118,11 +118,8 @@ std::vector<double> SelfCheckSigma(
     const Trial& trial, std::size_t marker, std::size_t length,
     const std::function<bool(std::size_t first, std::vector<Eigen::Vector3d>& out)>& estimate);
 
-// Appends `frame`, left for `reason`, to `left` (stretches in frame order): it extends the last stretch when that
-// ends on the frame before with the same reason, and starts a new one otherwise.
-void ExtendLeft(std::vector<LeftStretch>& left, std::size_t frame, std::string reason);
-
-// Names each run of frames k of gap i with left[k] set in ctx.stretches[i], with `reason` (ExtendLeft).
+// Names each run of frames k of gap i with left[k] set in ctx.stretches[i], with `reason` (ExtendLeft,
+// plausibility.h).
 void LeaveWithReason(MethodContext& ctx, std::size_t i, const std::vector<bool>& left, const std::string& reason);
 
 // The frames of gap i an interpolating method must leave given its self-check σ (SelfCheckSigma): `refused[k]` is
