@@ -172,6 +172,28 @@ std::string ListOf(const std::vector<std::string>& names) {
   return out;
 }
 
+// Why auto leaves a frame that Consensus (or the σ bound of one-sided gaps) gave no candidate: `pick` is
+// kDisagree, kUncorroborated or kUnsure; `names` the candidates it concerns, best-ranked first (for kUnsure those
+// too unsure to write, else those offered the sample); `dissenting` the unsure ones more than kDisagreementMm from
+// a lone offered candidate.
+std::string LeftReason(std::size_t pick, const std::vector<std::string>& names,
+                       const std::vector<std::string>& dissenting, const char* horizon_text) {
+  if (pick == kUncorroborated && !dissenting.empty())
+    return names.front() + " and " + ListOf(dissenting) + " filled it more than 100 mm apart, and neither can write " +
+           "it: " + ListOf(dissenting) + (dissenting.size() == 1 ? "'s" : "'") + " own σ there puts 2σ beyond 10 % " +
+           "of the measured volume's diagonal, and nothing else corroborates " + names.front();
+  if (pick == kUncorroborated)
+    return "only " + names.front() + " filled it and nothing corroborates that: no other candidate reached it, " +
+           names.front() + " estimates no error of its own there or one that puts 2σ beyond 100 mm (or beyond 10 % " +
+           "of the measured volume's diagonal), and the marker's own samples are more than " + horizon_text +
+           " s away (partnerless_horizon_s)";
+  if (pick == kUnsure)
+    return (names.size() == 1 ? "only " + names.front() + " filled it, and its own σ there puts"
+                              : ListOf(names) + " filled it, and each one's own σ there puts") +
+           " 2σ beyond 10 % of the measured volume's diagonal";
+  return ListOf(names) + ", the only candidates that filled it, disagree by more than their expected errors allow";
+}
+
 bool FullyFilled(const Trial& trial, const Gap& g) {
   for (std::size_t f = g.first; f <= g.last; ++f) {
     if (trial.state_at(f, g.marker) != SampleState::kFilled) return false;
@@ -571,32 +593,14 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
                             FramesToOwnSamples(g, f, trial.frames) <= horizon);
       std::size_t pick = Consensus(filled, offered, vouched, rank[i], f, g.marker, mm_per_unit);
       if (pick == kNone && !unsure.empty()) pick = kUnsure;
-      if (pick == kDisagree || pick == kUncorroborated || pick == kUnsure) {
-        std::vector<std::string> names;
+      const bool leaves = pick == kDisagree || pick == kUncorroborated || pick == kUnsure;
+      if (leaves) {
+        std::vector<std::string> names, dissenting;
         for (std::size_t c : pick == kUnsure ? unsure : offered) names.push_back(candidates[c].options.method);
-        std::vector<std::string> dissenting;
         for (std::size_t c : dissent) dissenting.push_back(candidates[c].options.method);
-        std::string reason =
-            pick == kUncorroborated && !dissenting.empty()
-                ? names.front() + " and " + ListOf(dissenting) + " filled it more than 100 mm apart, and neither " +
-                      "can write it: " + ListOf(dissenting) + (dissenting.size() == 1 ? "'s" : "'") +
-                      " own σ there puts 2σ beyond 10 % of the measured volume's diagonal, and nothing else " +
-                      "corroborates " + names.front()
-            : pick == kUncorroborated
-                ? "only " + names.front() +
-                      " filled it and nothing corroborates that: no other candidate reached it, " + names.front() +
-                      " estimates no error of its own there or one that puts 2σ beyond 100 mm (or beyond 10 % of " +
-                      "the measured volume's diagonal), and the marker's own samples are more than " + horizon_text +
-                      " s away (partnerless_horizon_s)"
-                : pick == kUnsure
-                ? (names.size() == 1 ? "only " + names.front() + " filled it, and its own σ there puts"
-                                     : ListOf(names) + " filled it, and each one's own σ there puts") +
-                      " 2σ beyond 10 % of the measured volume's diagonal"
-                : ListOf(names) + ", the only candidates that filled it, disagree by more than their expected " +
-                      "errors allow";
-        ExtendLeft(ctx.stretches[i], f, std::move(reason));
+        ExtendLeft(ctx.stretches[i], f, LeftReason(pick, names, dissenting, horizon_text));
       }
-      if (pick == kNone || pick == kDisagree || pick == kUncorroborated || pick == kUnsure) continue;
+      if (pick == kNone || leaves) continue;
       picks[f - g.first] = pick;
       if (ctx.chosen[i].empty()) {  // the gap is named after the best-ranked candidate that wrote any of it
         ctx.chosen[i] = candidates[pick].options.method;
