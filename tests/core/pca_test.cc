@@ -81,6 +81,20 @@ TEST(PcaFill, NeedsOtherMarkersPresentWhileTheMarkerIsMissing) {
   EXPECT_EQ(r.report.gaps[0].reason, "pca needs other markers present while this one is missing");
 }
 
+// The method itself, without Fill()'s guard: fills `trial` in place and returns each gap's σ (FindGaps order).
+std::vector<std::vector<double>> RunPcaAlone(Trial& trial) {
+  std::vector<Gap> gaps = FindGaps(trial);
+  std::vector<std::string> reasons(gaps.size()), chosen(gaps.size()), notes;
+  std::vector<std::vector<LeftStretch>> stretches(gaps.size());
+  std::vector<double> estimates(gaps.size());
+  Progress progress;
+  const FillOptions options = Pca();
+  std::vector<std::vector<double>> sigmas(gaps.size());
+  MethodContext ctx{options, nullptr, gaps, reasons, stretches, chosen, estimates, sigmas, notes, progress};
+  FindMethod("pca")->run(trial, ctx);
+  return sigmas;
+}
+
 // An ill-conditioned case: one neighbour holds still against the others (its body-frame coordinates vary by 1e-7 mm)
 // on every training frame, the marker's own motion is correlated with that wobble, and the neighbour moves 40 mm
 // while the marker is missing. Normalising by that SD made every score of
@@ -104,15 +118,7 @@ TEST(PcaFill, StaysBoundedWhenANeighbourHeldStillInTrainingAndMovesInTheGap) {
   }
   testing::RemoveSamples(t, target, 120, 159);
   const Trial input = t;
-  std::vector<Gap> gaps = FindGaps(input);
-  std::vector<std::string> reasons(gaps.size()), chosen(gaps.size()), notes;
-  std::vector<std::vector<LeftStretch>> stretches(gaps.size());
-  std::vector<double> estimates(gaps.size());
-  Progress progress;
-  const FillOptions options = Pca();
-  std::vector<std::vector<double>> sigmas(gaps.size());
-  MethodContext ctx{options, nullptr, gaps, reasons, stretches, chosen, estimates, sigmas, notes, progress};
-  FindMethod("pca")->run(t, ctx);  // the method itself, without Fill()'s guard
+  RunPcaAlone(t);
   double worst = 0.0, reach = 0.0;
   for (std::size_t f = 0; f < input.frames; ++f)
     for (std::size_t m = 0; m < input.markers(); ++m)
@@ -196,6 +202,76 @@ TEST(PcaFill, ItsSigmaDoesNotFollowTheLastBitsOfTheArithmetic) {
         EXPECT_NEAR(b.trial.at(f, 0)[c] - shift, a.trial.at(f, 0)[c], 1e-6) << "shift " << shift << ", frame " << f;
     }
   }
+}
+
+// A hinge: A, B and C hold a triangle that breathes by a few millimetres; D slides along the triangle's x axis by
+// s(f), 10 mm either way on every frame but frames 600-659, where it slides out to 150 mm; T rides on D and
+// rises by s²/3000 mm as it slides (a joint's arc, which a linear map of the posture can only follow to first
+// order). With `gapped`, T is missing on frames 200-259, where s stays in its usual range, and on frames 600-659.
+Trial Hinge(bool gapped) {
+  Trial t = MakeEmptyTrial({"T", "A", "B", "C", "D"}, 800, 100.0, Units::kMillimetres);
+  for (std::size_t f = 0; f < t.frames; ++f) {
+    const double x = static_cast<double>(f);
+    const double out = f >= 600 && f < 660 ? std::sin(3.14159265358979 * (x - 599.0) / 61.0) : 0.0;
+    const double s = 10.0 * std::sin(0.8 * x) * (1.0 - out) + 150.0 * out;
+    const Eigen::Vector3d origin(0.5 * x, 0.0, 1000.0);
+    const Eigen::Vector3d a = origin + Eigen::Vector3d(3.0 * std::sin(0.13 * x), 0.0, 0.0);
+    const Eigen::Vector3d b = origin + Eigen::Vector3d(0.0, 120.0 + 2.0 * std::cos(0.17 * x), 0.0);
+    const Eigen::Vector3d c = origin + Eigen::Vector3d(0.0, 0.0, 90.0 + 2.5 * std::sin(0.29 * x + 1.0));
+    const Eigen::Vector3d d = origin + Eigen::Vector3d(150.0 + s, 40.0, 0.0);
+    const Eigen::Vector3d target = d + Eigen::Vector3d(0.0, 0.0, 60.0 + s * s / 3000.0) +
+                                   0.3 * Eigen::Vector3d(std::sin(0.71 * x), std::cos(0.53 * x), std::sin(0.37 * x));
+    const Eigen::Vector3d p[5] = {target, a, b, c, d};
+    for (std::size_t m = 0; m < 5; ++m) {
+      for (int k = 0; k < 3; ++k) t.at(f, m)[k] = p[m][k];
+      t.state[t.sample(f, m)] = SampleState::kMeasured;
+    }
+  }
+  if (gapped) {
+    testing::RemoveSamples(t, 0, 200, 259);
+    testing::RemoveSamples(t, 0, 600, 659);
+  }
+  return t;
+}
+
+TEST(PcaFill, ItsSigmaGrowsWhereTheNeighboursPostureLiesFarAlongWhatTheTrainingFramesSpan) {
+  // Sliding D out to 150 mm keeps the neighbours' posture in the direction the training frames moved it (so its
+  // distance off the N₀ subspace stays what theirs was), fifteen times as far. The reconstruction follows T's arc
+  // to first order and misses it by several millimetres there, against a fraction of a millimetre on the training
+  // frames; pca's σ must say so as far out as the posture goes (the miss grows with the square of the slide, σ in
+  // proportion to it, so within 3σ rather than 2σ at the far end), and stay σ_train where the posture is a usual one.
+  // The method is run without Fill()'s guard: the partners' distances would catch this hinge, but not a knee whose
+  // partners are all hidden, where only this σ stands between pca and a sample hundreds of millimetres off.
+  Trial t = Hinge(true);
+  const Trial truth = Hinge(false);
+  const std::vector<std::vector<double>> sigmas = RunPcaAlone(t);
+  ASSERT_EQ(sigmas.size(), 2u);
+  double usual_sigma = 0.0, usual_error = 0.0;
+  for (std::size_t k = 0; k < 60; ++k) {
+    ASSERT_EQ(t.state_at(200 + k, 0), SampleState::kFilled) << "frame " << 200 + k;
+    usual_sigma = std::max(usual_sigma, sigmas[0][k]);
+    usual_error = std::max(usual_error, (Eigen::Map<const Eigen::Vector3d>(t.at(200 + k, 0)) -
+                                         Eigen::Map<const Eigen::Vector3d>(truth.at(200 + k, 0)))
+                                            .norm());
+  }
+  EXPECT_LT(usual_error, 2.0) << "a usual posture is reconstructed";
+  EXPECT_LT(usual_sigma, 1.0) << "a usual posture keeps σ_train, a fraction of a millimetre here";
+  std::size_t written = 0;
+  double worst_error = 0.0, worst_sigma = 0.0;
+  for (std::size_t k = 0; k < 60; ++k) {
+    const std::size_t f = 600 + k;
+    if (t.state_at(f, 0) != SampleState::kFilled) continue;
+    ++written;
+    const double error = (Eigen::Map<const Eigen::Vector3d>(t.at(f, 0)) -
+                          Eigen::Map<const Eigen::Vector3d>(truth.at(f, 0)))
+                             .norm();
+    worst_error = std::max(worst_error, error);
+    worst_sigma = std::max(worst_sigma, sigmas[1][k]);
+    EXPECT_LE(error, 3.0 * sigmas[1][k] + usual_error) << "frame " << f << ": σ " << sigmas[1][k];
+  }
+  ASSERT_EQ(written, 60u);
+  EXPECT_GT(worst_error, 4.0) << "the arc should defeat the linear map here";
+  EXPECT_GT(worst_sigma, 5.0 * usual_sigma) << "usual σ " << usual_sigma;
 }
 
 TEST(PcaFill, WorksInMetresAsInMillimetres) {

@@ -19,7 +19,8 @@
 //  5. Reconstruct each gap row from its zeroed form m₀: its scores in the N₀ basis, changed to the N basis and
 //     mapped back, x̂ = m₀ V₀ (V₀ᵀ V) Vᵀ; then undo the weights, the normalisation and the body frame.
 //  6. σ per filled sample (MethodContext::sigma_mm): the reconstruction's RMS miss of the target on the training
-//     frames, scaled up where the gap frame's zeroed row lies farther off the N₀ subspace than theirs did.
+//     frames, scaled up where the gap frame's zeroed row lies farther off the N₀ subspace than theirs did, or
+//     farther along it than nearly all of theirs, whichever says more.
 //  7. A frame whose σ puts 2σ beyond the guard's rule 6 bound (10 % of the measured volume's diagonal) is left,
 //     however many partners are measured there: their distances do not pin down where pca put the marker, and
 //     the reconstruction itself says it may be that far off (docs/algorithm.md, "pca", step 7).
@@ -27,6 +28,7 @@
 // two agree when the bases match up to sign, which the small missing-marker weight arranges.
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <string>
 #include <vector>
@@ -50,6 +52,12 @@ constexpr std::size_t kMinTrainingFrames = 10;  // fewer complete frames give no
 // Below this share of the training rows' RMS norm a distance is taken as rounding, so that σ does not follow the
 // last bits of the arithmetic (they differ between builds, and with the position of the trial in the room).
 constexpr double kRoundingShare = 1e-9;
+// An eigenvalue of the zeroed covariance below this share of the largest is rounding of a zero one (the solver's
+// error is of order 1e-16 of the largest): the direction has no spread to measure a score distance against.
+constexpr double kZeroEigenvalueShare = 1e-12;
+// The training rows' score distance that a gap frame must pass before its posture counts as beyond them: this
+// quantile rather than the largest, so that one odd training frame (a swapped label, a spike) does not set it.
+constexpr double kReachQuantile = 0.99;
 
 // The columns of the leading eigenvectors of a covariance matrix, largest eigenvalue first, and the square roots of
 // all its eigenvalues in the same order (the singular values of the data over √(rows − 1)).
@@ -204,7 +212,8 @@ void FillPca(Trial& trial, MethodContext& ctx) {
     // 6. Uncertainty (docs/algorithm.md, "pca", step 6): the same reconstruction of the target on the training frames,
     //    from their zeroed rows, misses the measured target by σ_train RMS; a gap frame whose neighbours' posture
     //    lies farther off the N₀ subspace than the training frames did on average (its residual r = |m₀ − m₀V₀V₀ᵀ|
-    //    against their RMS r̄) is that much less like what was learnt: σ(f) = σ_train · max(1, r(f) / r̄).
+    //    against their RMS r̄) is that much less like what was learnt, and so is one whose score distance t along it
+    //    passes t₉₉, the 99th percentile of theirs: σ(f) = σ_train · max(1, r(f) / r̄, t(f) / t₉₉).
     const Eigen::MatrixXd to_target = projector.leftCols<3>();  // the target's columns of the reconstruction
     auto reconstruct = [&](const Eigen::RowVectorXd& m0) {
       const Eigen::RowVector3d x = m0 * to_target;
@@ -213,6 +222,23 @@ void FillPca(Trial& trial, MethodContext& ctx) {
     auto off_subspace = [&](const Eigen::RowVectorXd& m0) {  // as the difference itself: |m0|² − |m0 V₀|² cancels
       return (m0 - (m0 * v0) * v0.transpose()).norm();
     };
+    // The score distance of a row within the N₀ subspace: its scores m₀V₀ over their spread in the training rows,
+    // √(Σₖ sₖ² / λₖ) (Hotelling's T², the Mahalanobis distance over the kept components). The residual above sees a
+    // posture unlike the training ones in a direction they never took; this one sees a posture they took, taken
+    // much farther (a knee bent 60° where the training frames bent it 10°), where the reconstruction, a linear map,
+    // extrapolates what it learnt.
+    Eigen::VectorXd inverse_spread = Eigen::VectorXd::Zero(keep);
+    const double largest = zeroed.singular(0) * zeroed.singular(0);
+    for (Eigen::Index k = 0; k < keep; ++k) {
+      const double lambda = zeroed.singular(k) * zeroed.singular(k);
+      if (lambda > kZeroEigenvalueShare * largest) inverse_spread(k) = 1.0 / lambda;
+    }
+    auto score_distance = [&](const Eigen::RowVectorXd& m0) {
+      const Eigen::RowVectorXd scores = m0 * v0;
+      return std::sqrt(scores.array().square().matrix().dot(inverse_spread));
+    };
+    std::vector<double> training_distance;
+    training_distance.reserve(static_cast<std::size_t>(n_rows.rows()));
     double missed = 0.0, residual = 0.0, norm = 0.0;
     for (Eigen::Index r = 0; r < n_rows.rows(); ++r) {
       Eigen::RowVectorXd m0 = (n_rows.row(r) - mean_zeroed).cwiseProduct(scale);
@@ -221,10 +247,15 @@ void FillPca(Trial& trial, MethodContext& ctx) {
       const double r0 = off_subspace(m0);
       residual += r0 * r0;
       norm += m0.squaredNorm();
+      training_distance.push_back(score_distance(m0));
     }
     const double rows = static_cast<double>(n_rows.rows());
     const double sigma_train_mm = std::sqrt(missed / rows) * MillimetresPerUnit(trial.units);
     const double residual_rms = std::max(std::sqrt(residual / rows), kRoundingShare * std::sqrt(norm / rows));
+    const double reach_rank = kReachQuantile * static_cast<double>(training_distance.size() - 1);
+    const auto reach_at = training_distance.begin() + static_cast<std::ptrdiff_t>(reach_rank);
+    std::nth_element(training_distance.begin(), reach_at, training_distance.end());
+    const double score_reach = *reach_at;
     for (std::size_t gap_index : gaps_of[target]) {
       const Gap& g = ctx.gaps[gap_index];
       std::vector<double>& sigma_mm = ctx.sigma_mm[gap_index];
@@ -238,8 +269,9 @@ void FillPca(Trial& trial, MethodContext& ctx) {
           ++refused;
           continue;
         }
-        const double s =
-            sigma_train_mm * (residual_rms > 0.0 ? std::max(1.0, off_subspace(m0) / residual_rms) : 1.0);
+        const double off = residual_rms > 0.0 ? off_subspace(m0) / residual_rms : 1.0;
+        const double along = score_reach > 0.0 ? score_distance(m0) / score_reach : 1.0;
+        const double s = sigma_train_mm * std::max({1.0, off, along});
         // 7. Where 2σ exceeds the guard's rule 6 bound the frame is left, whatever partners are measured there.
         if (s > sigma_limit_mm) {
           unsure[f - g.first] = true;
