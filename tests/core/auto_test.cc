@@ -95,13 +95,13 @@ TEST(AutoFill, ALoneCandidateWithoutASigmaIsWrittenOnlyWithinTheHorizonOfTheMark
       << g->reason;
 }
 
-// A rigid cluster of five markers whose first, M1, slides 120 mm to and fro against the other four (a marker on
-// another segment than its donors), passing its place in the cluster at frame 219.
-Trial SlidingCluster(std::size_t frames) {
+// A rigid cluster of five markers whose first, M1, slides `amplitude_mm` to and fro at `hz` against the other four
+// (a marker on another segment than its donors), passing its place in the cluster at frame 219.
+Trial SlidingCluster(std::size_t frames, double amplitude_mm = 120.0, double hz = 0.2) {
   Trial t = testing::RigidClusterTrial(frames, 5);
   const Eigen::Vector3d along = Eigen::Vector3d(1.0, -0.5, 0.3).normalized();
   for (std::size_t f = 0; f < t.frames; ++f) {
-    const double slide = 120.0 * std::sin(2.0 * M_PI * 0.2 * (static_cast<double>(f) - 219.0) / 100.0);
+    const double slide = amplitude_mm * std::sin(2.0 * M_PI * hz * (static_cast<double>(f) - 219.0) / 100.0);
     for (int k = 0; k < 3; ++k) t.at(f, 0)[k] += slide * along[k];
   }
   return t;
@@ -153,6 +153,47 @@ TEST(AutoFill, ALoneCandidatesOwnSigmaVouchesOnlyWhileTwoSigmaStaysWithinAgreeme
                           "diagonal"),
             std::string::npos)
       << g.reason;
+}
+
+TEST(AutoFill, AtTheTrialsEndTheMarkersOwnSamplesDoNotVouchForALoneCandidate) {
+  // M1 slides 200 mm at 1 Hz, so rigid's σ for its gap at the trial's end passes 50 mm (2σ beyond the 100 mm two
+  // candidates may lie apart and agree) within a few frames, well inside partnerless_horizon_s (0.2 s, 20
+  // frames), and its fill is off by about as much. The cluster travels 2.4 m, so 10 % of the measured volume's
+  // diagonal is the looser bound and rigid is still offered those frames. The marker's samples lie before the gap
+  // only: they vouch for nothing there, and rigid alone is written only where its own σ does. Between measured
+  // samples (the same slide, the gap ending 20 frames before the trial does) they still vouch within the horizon.
+  auto travelling = [](Trial t) {
+    for (std::size_t f = 0; f < t.frames; ++f)
+      for (std::size_t m = 0; m < t.markers(); ++m) t.at(f, m)[0] += 8.0 * static_cast<double>(f);
+    return t;
+  };
+  Trial end = travelling(SlidingCluster(300, 200.0, 1.0));
+  testing::RemoveSamples(end, 0, 220, 299);
+  ASSERT_GT(0.05 * testing::MeasuredDiagonalMm(end), 100.0);
+  const double limit_mm = 50.0;
+  const std::vector<double> sigma = OwnSigma(end, "rigid");
+  ASSERT_EQ(sigma.size(), 80u);
+  const FillResult r = Fill(end, Auto("rigid"));
+  std::size_t near_but_unsure = 0;
+  for (std::size_t f = 220; f <= 299; ++f) {
+    const bool written = r.trial.state_at(f, 0) == SampleState::kFilled;
+    EXPECT_EQ(written, sigma[f - 220] <= limit_mm) << "frame " << f << ", σ " << sigma[f - 220];
+    near_but_unsure += f < 240 && sigma[f - 220] > limit_mm;
+  }
+  EXPECT_GT(near_but_unsure, 10u) << "the case needs frames within the horizon whose σ does not vouch";
+  EXPECT_NE(r.report.gaps[0].reason.find("only rigid filled it and nothing corroborates that"), std::string::npos)
+      << r.report.gaps[0].reason;
+  EXPECT_NE(r.report.gaps[0].reason.find("the gap runs to the trial's end, where the marker's own samples lie on "
+                                         "one side only"),
+            std::string::npos)
+      << r.report.gaps[0].reason;
+
+  Trial middle = travelling(SlidingCluster(300, 200.0, 1.0));
+  testing::RemoveSamples(middle, 0, 220, 279);
+  const FillResult m = Fill(middle, Auto("rigid"));
+  std::size_t written_near = 0;
+  for (std::size_t f = 220; f < 240; ++f) written_near += m.trial.state_at(f, 0) == SampleState::kFilled;
+  EXPECT_GT(written_near, near_but_unsure / 2) << m.report.gaps[0].reason;
 }
 
 TEST(AutoFill, ACandidateWhoseOwnSigmaPutsTwoSigmaBeyondTheVolumesMarginWritesNoSampleOfAnEndGapThoughAnotherAgrees) {

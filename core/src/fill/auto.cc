@@ -105,9 +105,9 @@ bool RunCandidate(const Candidate& c, Trial& trial, const std::vector<Gap>& gaps
 // estimates agree when they lie within kAgreement times the larger of their expected errors (rank, mm; at least
 // kAgreementFloorMm) and no more than kDisagreementMm apart. A sample is written only where the data corroborate
 // it:
-//  - one candidate filled it: it writes the sample when something vouches for it (its own σ, or the marker's own
-//    samples within partnerless_horizon_s); otherwise nothing corroborates the estimate and it is left
-//    (kUncorroborated);
+//  - one candidate filled it: it writes the sample when something vouches for it (its own σ, or, between measured
+//    samples, the marker's own samples within partnerless_horizon_s); otherwise nothing corroborates the estimate
+//    and it is left (kUncorroborated);
 //  - the best-ranked agrees with another: it writes the sample;
 //  - three or more filled it, the best-ranked agrees with none and two others agree with each other: the
 //    best-ranked of those that agree with another writes it (a candidate alone against two that concur has most
@@ -175,9 +175,10 @@ std::string ListOf(const std::vector<std::string>& names) {
 // Why auto leaves a frame that Consensus (or the σ bound of one-sided gaps) gave no candidate: `pick` is
 // kDisagree, kUncorroborated or kUnsure; `names` the candidates it concerns, best-ranked first (for kUnsure those
 // too unsure to write, else those offered the sample); `dissenting` the unsure ones more than kDisagreementMm from
-// a lone offered candidate.
+// a lone offered candidate; `g` the gap, in a trial of `frames` frames.
 std::string LeftReason(std::size_t pick, const std::vector<std::string>& names,
-                       const std::vector<std::string>& dissenting, const char* horizon_text) {
+                       const std::vector<std::string>& dissenting, const char* horizon_text, const Gap& g,
+                       std::size_t frames) {
   if (pick == kUncorroborated && !dissenting.empty())
     return names.front() + " and " + ListOf(dissenting) + " filled it more than 100 mm apart, and neither can write " +
            "it: " + ListOf(dissenting) + (dissenting.size() == 1 ? "'s" : "'") + " own σ there puts 2σ beyond 10 % " +
@@ -185,8 +186,12 @@ std::string LeftReason(std::size_t pick, const std::vector<std::string>& names,
   if (pick == kUncorroborated)
     return "only " + names.front() + " filled it and nothing corroborates that: no other candidate reached it, " +
            names.front() + " estimates no error of its own there or one that puts 2σ beyond 100 mm (or beyond 10 % " +
-           "of the measured volume's diagonal), and the marker's own samples are more than " + horizon_text +
-           " s away (partnerless_horizon_s)";
+           "of the measured volume's diagonal), and " +
+           (g.first == 0 || g.last + 1 == frames
+                ? std::string("the gap runs to the trial's ") + (g.first == 0 ? "start" : "end") +
+                      ", where the marker's own samples lie on one side only and vouch for no estimate"
+                : std::string("the marker's own samples are more than ") + horizon_text +
+                      " s away (partnerless_horizon_s)");
   if (pick == kUnsure)
     return (names.size() == 1 ? "only " + names.front() + " filled it, and its own σ there puts"
                               : ListOf(names) + " filled it, and each one's own σ there puts") +
@@ -575,8 +580,12 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
         (one_sided && own(c, f - g.first) > sigma_limit_mm ? unsure : offered).push_back(c);
       }
       // Something vouches for a lone candidate's sample: its own σ, where that keeps 2σ within what a second
-      // candidate's agreement would allow (vouch_sigma_mm), or the marker's own samples within
-      // partnerless_horizon_s (as the guard's rule 4 lets them tie a sample with no partner measured).
+      // candidate's agreement would allow (vouch_sigma_mm), or, in a gap between measured samples, the marker's own
+      // samples within partnerless_horizon_s (as the guard's rule 4 lets them tie a sample with no partner
+      // measured, and its speed rule holds the fill to both sides). In a gap that runs to the trial's start or end
+      // they lie on one side only and hold nothing: a fill may leave them as fast as its donors turn (on the real
+      // occlusions rigid put a knee 454 mm off seven frames from its last sample, its own σ 183 mm), so there only
+      // the candidate's own σ vouches.
       // A candidate too unsure to write still dissents: one more than kDisagreementMm from a lone candidate leaves
       // it with nothing to vouch for it, as a second candidate that far off would (on the rolling trial pca was
       // otherwise written alone 700-980 mm from gomes2021_rigid's estimate).
@@ -590,7 +599,7 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
         }
       const bool vouched = offered.size() == 1 && dissent.empty() &&
                            (own(offered.front(), f - g.first) <= vouch_sigma_mm ||
-                            FramesToOwnSamples(g, f, trial.frames) <= horizon);
+                            (!one_sided && FramesToOwnSamples(g, f, trial.frames) <= horizon));
       std::size_t pick = Consensus(filled, offered, vouched, rank[i], f, g.marker, mm_per_unit);
       if (pick == kNone && !unsure.empty()) pick = kUnsure;
       const bool leaves = pick == kDisagree || pick == kUncorroborated || pick == kUnsure;
@@ -598,7 +607,7 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
         std::vector<std::string> names, dissenting;
         for (std::size_t c : pick == kUnsure ? unsure : offered) names.push_back(candidates[c].options.method);
         for (std::size_t c : dissent) dissenting.push_back(candidates[c].options.method);
-        ExtendLeft(ctx.stretches[i], f, LeftReason(pick, names, dissenting, horizon_text));
+        ExtendLeft(ctx.stretches[i], f, LeftReason(pick, names, dissenting, horizon_text, g, trial.frames));
       }
       if (pick == kNone || leaves) continue;
       picks[f - g.first] = pick;
