@@ -276,7 +276,10 @@ void CheckNaturalGaps(const Trial& recording) {
               "the recording has no natural gap: every marker it measures at all is measured in every frame");
 }
 
-MovedOcclusions MoveOcclusions(const Trial& recording, const Trial& complete, std::uint64_t seed) {
+namespace {
+
+// MoveOcclusions without its last check: the mask may remove no sample.
+MovedOcclusions MoveAnyOcclusions(const Trial& recording, const Trial& complete, std::uint64_t seed) {
   CheckCompleteTrial(complete);
   CheckNaturalGaps(recording);
   const std::size_t n = complete.markers(), frames = complete.frames;
@@ -322,13 +325,23 @@ MovedOcclusions MoveOcclusions(const Trial& recording, const Trial& complete, st
       out.mask.marker_indices.push_back(m);
       out.mask.labels.push_back(complete.labels[m]);
     }
-  if (out.mask.marker_indices.empty())
-    throw Error(ErrorKind::kInvalidInput,
-                "the moved occlusions remove no sample: the recording's markers chosen for the trial's " +
-                    std::to_string(n) + " markers are measured in every frame moved" +
-                    (out.joined ? " (its first " + std::to_string(frames / 2) + " and last " +
-                                      std::to_string(frames - frames / 2) + " frames)"
-                                : std::string()));
+  return out;
+}
+
+std::string RemovesNothing(const MovedOcclusions& moved) {
+  const std::size_t frames = moved.mask.frames;
+  return "the moved occlusions remove no sample: the recording's markers chosen for the trial's " +
+         std::to_string(moved.mask.markers) + " markers are measured in every frame moved" +
+         (moved.joined ? " (its first " + std::to_string(frames / 2) + " and last " +
+                             std::to_string(frames - frames / 2) + " frames)"
+                       : std::string());
+}
+
+}  // namespace
+
+MovedOcclusions MoveOcclusions(const Trial& recording, const Trial& complete, std::uint64_t seed) {
+  MovedOcclusions out = MoveAnyOcclusions(recording, complete, seed);
+  if (out.mask.marker_indices.empty()) throw Error(ErrorKind::kInvalidInput, RemovesNothing(out));
   return out;
 }
 
@@ -432,7 +445,13 @@ OcclusionResult RunOcclusions(const Trial& recording, std::string_view recording
   std::size_t done = 0;
   for (std::size_t c = 0; c < options.combinations; ++c) {
     const std::uint64_t seed = OcclusionSeed(options.seed, recording_name, trial_name, c);
-    const MovedOcclusions moved = MoveOcclusions(recording, complete, seed);
+    const MovedOcclusions moved = MoveAnyOcclusions(recording, complete, seed);
+    if (moved.mask.marker_indices.empty()) {  // a draw, not a defect of the files: the other moves still count
+      out.notes.push_back(std::string(recording_name) + " on " + std::string(trial_name) + ", move " +
+                          std::to_string(c) + ": skipped, " + RemovesNothing(moved));
+      done += options.methods.size();
+      continue;
+    }
     Trial gapped = moved.truth;
     ApplyMask(gapped, moved.mask);
     const std::vector<std::uint8_t> beyond = BeyondTheData(gapped, FillOptions());  // FillWith's options

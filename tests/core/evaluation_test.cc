@@ -454,6 +454,32 @@ TEST(RunOcclusions, FillsTheMovedOcclusionsWithEveryMethodForEachSeededMove) {
             (std::vector<std::string>{"methods: empty list", "combinations = 0: must be at least 1"}));
 }
 
+TEST(RunOcclusions, SkipsAMoveThatRemovesNoSampleAndScoresTheOthers) {
+  // The recording (600 frames) is longer than the trial (300), so each move takes its first 150 and last 150
+  // frames; its one gap, on frames 250-349, falls between them. Every move removes nothing: each is skipped with
+  // a note that says why, instead of stopping a benchmark over many recordings and trials.
+  Trial recording = Walker(600, 8);
+  for (std::size_t f = 250; f < 350; ++f) recording.state[recording.sample(f, 2)] = SampleState::kMissing;
+  OcclusionOptions o;
+  o.methods = {"linear"};
+  o.combinations = 2;
+  Progress progress;
+  const OcclusionResult none = RunOcclusions(recording, "rec", Walker(300, 9), "walk", o, progress);
+  EXPECT_TRUE(none.runs.empty());
+  ASSERT_EQ(none.notes.size(), 2u);
+  EXPECT_EQ(none.notes[0], "rec on walk, move 0: skipped, the moved occlusions remove no sample: the recording's "
+                           "markers chosen for the trial's 41 markers are measured in every frame moved (its first "
+                           "150 and last 150 frames)");
+  EXPECT_THROW(MoveOcclusions(recording, Walker(300, 9), OcclusionSeed(1, "rec", "walk", 0)), Error);
+  // A gap the window reaches is scored as before.
+  for (std::size_t f = 10; f < 40; ++f) recording.state[recording.sample(f, 2)] = SampleState::kMissing;
+  const OcclusionResult some = RunOcclusions(recording, "rec", Walker(300, 9), "walk", o, progress);
+  std::size_t scored = 0;
+  for (const OcclusionRun& run : some.runs) scored += run.score.removed > 0;
+  EXPECT_EQ(scored + some.notes.size(), 2u);
+  EXPECT_GT(scored, 0u);
+}
+
 TEST(RunOcclusions, CountsAsFillableOnlyTheSamplesTheGuardLetsAFillWrite) {
   // The recording's T10 is a ghost label, measured on its first 8 frames: the marker that takes its pattern has
   // 192 samples removed in frames where the others are measured, 168 of them beyond 0.2 s of its own samples,

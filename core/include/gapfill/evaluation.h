@@ -203,13 +203,15 @@ struct OcclusionRun {
 
 struct OcclusionResult {
   std::vector<OcclusionRun> runs;  // by combination, then method (options order)
-  std::vector<std::string> notes;  // a method that refused the trial (it counts as filling nothing)
+  std::vector<std::string> notes;  // a method that refused the trial (it counts as filling nothing); a move skipped
   bool cancelled = false;
 };
 
 // Moves the recording's occlusions onto the complete trial (MoveOcclusions) once per combination and fills the
-// result with every method. No calibration trial is given: a user filling a real recording has none. Throws what
-// MoveOcclusions throws, and Error(kInvalidOptions) when ValidateOcclusionOptions fails.
+// result with every method. No calibration trial is given: a user filling a real recording has none. A move whose
+// mask removes no sample (its window and permutation took only markers the recording measures throughout) is
+// skipped with a note, and the other moves and pairs still count. Throws what MoveOcclusions throws otherwise, and
+// Error(kInvalidOptions) when ValidateOcclusionOptions fails.
 OcclusionResult RunOcclusions(const Trial& recording, std::string_view recording_name, const Trial& complete,
                               std::string_view trial_name, const OcclusionOptions& options, Progress& progress);
 
