@@ -203,7 +203,8 @@ struct OcclusionRun {
 
 struct OcclusionResult {
   std::vector<OcclusionRun> runs;  // by combination, then method (options order)
-  std::vector<std::string> notes;  // a method that refused the trial (it counts as filling nothing); a move skipped
+  // A method that refused the trial (it counts as filling nothing), or a move skipped because it removes no sample.
+  std::vector<std::string> notes;
   bool cancelled = false;
 };
 
