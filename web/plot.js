@@ -63,7 +63,8 @@ export function createPlot(container, colours) {
     // The samples set each panel's range; the band widens it by at most the marker's largest motion on any axis
     // on each side, so a σ far larger than the motion (a fill nothing holds) cannot flatten the curves. Beyond
     // that the band is cut at the panel's edge and the panel says so.
-    const ranges = [0, 1, 2].map((axis) => {
+    // Per axis: the samples' extent and the extent of the samples with their bands, [smin, smax, bmin, bmax].
+    const extents = [0, 1, 2].map((axis) => {
       let smin = Infinity, smax = -Infinity, bmin = Infinity, bmax = -Infinity;
       for (let f = lo; f <= hi; f++) {
         const v = points[(f * markers + marker) * 3 + axis];
@@ -74,16 +75,15 @@ export function createPlot(container, colours) {
       }
       return [smin, smax, bmin, bmax];
     });
-    const reach = Math.max(...ranges.map(([smin, smax]) => (Number.isFinite(smin) ? smax - smin : 0)));
-    ranges.forEach((r, axis) => {
-      const [smin, smax, bmin, bmax] = r;
+    const reach = Math.max(...extents.map(([smin, smax]) => (Number.isFinite(smin) ? smax - smin : 0)));
+    const ranges = extents.map(([smin, smax, bmin, bmax]) => {  // [low, high] shown per axis, before padding
       let vmin = smin, vmax = smax;
       if (!Number.isFinite(vmin)) { vmin = 0; vmax = 1; } else {
         vmin = Math.max(bmin, vmin - reach);
         vmax = Math.min(bmax, vmax + reach);
       }
       if (vmax - vmin < 1e-9) { vmin -= 1; vmax += 1; }
-      ranges[axis] = [vmin, vmax];
+      return [vmin, vmax];
     });
     let band = 0;
     const clipped = new Uint8Array(sigma ? hi - lo + 1 : 0);  // frames whose band is cut at a panel's edge
