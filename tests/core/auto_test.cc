@@ -183,6 +183,10 @@ TEST(AutoFill, AtTheTrialsEndTheMarkersOwnSamplesDoNotVouchForALoneCandidate) {
   EXPECT_GT(near_but_unsure, 10u) << "the case needs frames within the horizon whose σ does not vouch";
   EXPECT_NE(r.report.gaps[0].reason.find("only rigid filled it and nothing corroborates that"), std::string::npos)
       << r.report.gaps[0].reason;
+  EXPECT_NE(r.report.gaps[0].reason.find("fewer than three of the marker's steadiest partners with a distance range "
+                                         "narrower than 5 % of that diagonal are measured there"),
+            std::string::npos)
+      << r.report.gaps[0].reason;
   EXPECT_NE(r.report.gaps[0].reason.find("the gap runs to the trial's end, where the marker's own samples lie on "
                                          "one side only"),
             std::string::npos)
@@ -194,6 +198,31 @@ TEST(AutoFill, AtTheTrialsEndTheMarkersOwnSamplesDoNotVouchForALoneCandidate) {
   std::size_t written_near = 0;
   for (std::size_t f = 220; f < 240; ++f) written_near += m.trial.state_at(f, 0) == SampleState::kFilled;
   EXPECT_GT(written_near, near_but_unsure / 2) << m.report.gaps[0].reason;
+}
+
+TEST(AutoFill, ThreeMeasuredPartnersWithNarrowRangesVouchForALoneCandidate) {
+  // The sliding M1 of the test above, but the cluster travels 18 m instead of 2.4: M1's distances to the four
+  // others still vary by about 400 mm, which is now under 5 % of the measured volume's diagonal (above it was
+  // more), so the guard has checked each of rigid's samples against four partners that confine it that closely.
+  // They vouch for rigid alone where its own σ, past 50 mm, does not.
+  auto travelling = [](Trial t) {
+    for (std::size_t f = 0; f < t.frames; ++f)
+      for (std::size_t m = 0; m < t.markers(); ++m) t.at(f, m)[0] += 60.0 * static_cast<double>(f);
+    return t;
+  };
+  const Trial truth = travelling(SlidingCluster(300, 200.0, 1.0));
+  Trial pinned = truth;
+  testing::RemoveSamples(pinned, 0, 220, 299);
+  const double margin_mm = 0.1 * testing::MeasuredDiagonalMm(pinned);
+  ASSERT_GT(margin_mm, 1600.0);
+  const std::vector<double> sigma = OwnSigma(pinned, "rigid");
+  ASSERT_EQ(sigma.size(), 80u);
+  std::size_t unsure = 0;
+  for (double s : sigma) unsure += s > 50.0;
+  ASSERT_GT(unsure, 40u) << "the case needs frames where rigid's own σ does not vouch";
+  const FillResult r = Fill(pinned, Auto("rigid"));
+  EXPECT_EQ(r.report.gaps[0].status, GapStatus::kFilled) << r.report.gaps[0].reason;
+  EXPECT_LT(testing::MaxErrorMm(truth, r.trial, 0, 220, 299), margin_mm);
 }
 
 TEST(AutoFill, ACandidateWhoseOwnSigmaPutsTwoSigmaBeyondTheVolumesMarginWritesNoSampleOfAnEndGapThoughAnotherAgrees) {

@@ -303,6 +303,51 @@ TEST(GuardedFill, NamesEachReasonOnceWithEveryStretchItLeft) {
   EXPECT_EQ(x.reason, "frames 449-450, 469-470, 519-520 and 539-540: " + x.left[0].reason);
 }
 
+TEST(PinnedByPartners, MarksTheSamplesThatThreeMeasuredPartnersWithNarrowRangesConfine) {
+  // Body() stretched along x to 12 m: X's six partners keep fixed distances (50 mm and 1 m), so each one's allowed
+  // range is the guard's tolerance on either side, at most 400 mm wide, under 5 % of the measured volume's
+  // diagonal (about 600 mm).
+  auto stretched = [] {
+    Trial t = Body();
+    for (std::size_t f = 0; f < kFrames; ++f)
+      for (std::size_t m = 0; m < kMarkers; ++m) t.at(f, m)[0] += 9.0 * static_cast<double>(f);
+    return t;
+  };
+  auto marked = [](const std::vector<std::uint8_t>& pinned, std::size_t m, std::size_t first, std::size_t last) {
+    std::size_t n = 0;
+    for (std::size_t f = first; f <= last; ++f) n += pinned[f * kMarkers + m];
+    return n;
+  };
+  const std::size_t gap = kGapLast - kGapFirst + 1;
+  {
+    Trial input = stretched();
+    Remove(input, kX, kGapFirst, kGapLast);
+    const std::vector<std::uint8_t> pinned = PinnedByPartners(input);
+    ASSERT_EQ(pinned.size(), kFrames * kMarkers);
+    EXPECT_EQ(marked(pinned, kX, kGapFirst, kGapLast), gap);
+    EXPECT_EQ(marked(pinned, kX, 0, kGapFirst - 1) + marked(pinned, kX, kGapLast + 1, kFrames - 1), 0u);  // measured
+  }
+  {
+    // Three of them measured in the first half of the gap, two in the second.
+    Trial input = stretched();
+    Remove(input, kX, kGapFirst, kGapLast);
+    for (std::size_t m : {kD, kF, kG}) Remove(input, m, kGapFirst, kGapLast);
+    Remove(input, kC, kGapFirst + gap / 2, kGapLast);
+    const std::vector<std::uint8_t> pinned = PinnedByPartners(input);
+    EXPECT_EQ(marked(pinned, kX, kGapFirst, kGapFirst + gap / 2 - 1), gap / 2);
+    EXPECT_EQ(marked(pinned, kX, kGapFirst + gap / 2, kGapLast), 0u);
+  }
+  {
+    // X swinging 300 mm up and down on the body as it is (1 m along x): its distances to the six vary by hundreds
+    // of millimetres, and their ranges are wider than 5 % of the diagonal (about 200 mm). Measured, they check
+    // X less closely than that, and pin nothing.
+    Trial input = Body();
+    for (std::size_t f = 0; f < kFrames; ++f) input.at(f, kX)[2] += 300.0 * std::sin(0.02 * static_cast<double>(f));
+    Remove(input, kX, kGapFirst, kGapLast);
+    EXPECT_EQ(marked(PinnedByPartners(input), kX, kGapFirst, kGapLast), 0u);
+  }
+}
+
 TEST(BeyondTheData, MarksWhatNoFillMayWriteWhateverItsEstimate) {
   FillOptions options;  // partnerless_horizon_s = 0.2 (20 frames), dropout_interpolation_s = 0.1 (10 frames)
   auto marked = [](const std::vector<std::uint8_t>& beyond, std::size_t m, std::size_t first, std::size_t last) {

@@ -105,9 +105,9 @@ bool RunCandidate(const Candidate& c, Trial& trial, const std::vector<Gap>& gaps
 // estimates agree when they lie within kAgreement times the larger of their expected errors (rank, mm; at least
 // kAgreementFloorMm) and no more than kDisagreementMm apart. A sample is written only where the data corroborate
 // it:
-//  - one candidate filled it: it writes the sample when something vouches for it (its own σ, or, between measured
-//    samples, the marker's own samples within partnerless_horizon_s); otherwise nothing corroborates the estimate
-//    and it is left (kUncorroborated);
+//  - one candidate filled it: it writes the sample when something vouches for it (its own σ, three measured
+//    partners with narrow distance ranges, or, between measured samples, the marker's own samples within
+//    partnerless_horizon_s); otherwise nothing corroborates the estimate and it is left (kUncorroborated);
 //  - the best-ranked agrees with another: it writes the sample;
 //  - three or more filled it, the best-ranked agrees with none and two others agree with each other: the
 //    best-ranked of those that agree with another writes it (a candidate alone against two that concur has most
@@ -186,7 +186,8 @@ std::string LeftReason(std::size_t pick, const std::vector<std::string>& names,
   if (pick == kUncorroborated)
     return "only " + names.front() + " filled it and nothing corroborates that: no other candidate reached it, " +
            names.front() + " estimates no error of its own there or one that puts 2σ beyond 100 mm (or beyond 10 % " +
-           "of the measured volume's diagonal), and " +
+           "of the measured volume's diagonal), fewer than three of the marker's steadiest partners with a distance " +
+           "range narrower than 5 % of that diagonal are measured there, and " +
            (g.first == 0 || g.last + 1 == frames
                 ? std::string("the gap runs to the trial's ") + (g.first == 0 ? "start" : "end") +
                       ", where the marker's own samples lie on one side only and vouch for no estimate"
@@ -549,6 +550,7 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
   // kDisagreementMm, and within the guard's rule 6 bound on a small volume.
   const double sigma_limit_mm = SigmaLimitMm(input);
   const double vouch_sigma_mm = std::min(sigma_limit_mm, kDisagreementMm / 2.0);
+  const std::vector<std::uint8_t> pinned = PinnedByPartners(input);
   const std::size_t blend_side = FramesIn(kBlendSeconds / 2.0, trial.rate);
   char horizon_text[32];
   std::snprintf(horizon_text, sizeof horizon_text, "%g", ctx.options.partnerless_horizon_s);
@@ -580,12 +582,14 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
         (one_sided && own(c, f - g.first) > sigma_limit_mm ? unsure : offered).push_back(c);
       }
       // Something vouches for a lone candidate's sample: its own σ, where that keeps 2σ within what a second
-      // candidate's agreement would allow (vouch_sigma_mm), or, in a gap between measured samples, the marker's own
-      // samples within partnerless_horizon_s (as the guard's rule 4 lets them tie a sample with no partner
-      // measured, and its speed rule holds the fill to both sides). In a gap that runs to the trial's start or end
-      // they lie on one side only and hold nothing: a fill may leave them as fast as its donors turn (on the real
-      // occlusions rigid put a knee 454 mm off seven frames from its last sample, its own σ 183 mm), so there only
-      // the candidate's own σ vouches.
+      // candidate's agreement would allow (vouch_sigma_mm); three measured partners whose distance ranges are at
+      // most 5 % of the measured volume's diagonal wide (PinnedByPartners), against which the guard has checked
+      // it as closely as its rule 6 bounds σ; or, in a gap between measured samples, the marker's own samples
+      // within partnerless_horizon_s (as the guard's rule 4 lets them tie a sample with no partner measured, and
+      // its speed rule holds the fill to both sides). In a gap that runs to the trial's start or end they lie on
+      // one side only and hold nothing: a fill may leave them as fast as its donors turn (on the real occlusions
+      // rigid put a knee 454 mm off seven frames from its last sample, its own σ 183 mm), so there only the
+      // candidate's own σ and the partners vouch.
       // A candidate too unsure to write still dissents: one more than kDisagreementMm from a lone candidate leaves
       // it with nothing to vouch for it, as a second candidate that far off would (on the rolling trial pca was
       // otherwise written alone 700-980 mm from gomes2021_rigid's estimate).
@@ -598,7 +602,7 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
           if (apart > kDisagreementMm) dissent.push_back(c);
         }
       const bool vouched = offered.size() == 1 && dissent.empty() &&
-                           (own(offered.front(), f - g.first) <= vouch_sigma_mm ||
+                           (own(offered.front(), f - g.first) <= vouch_sigma_mm || pinned[input.sample(f, g.marker)] ||
                             (!one_sided && FramesToOwnSamples(g, f, trial.frames) <= horizon));
       std::size_t pick = Consensus(filled, offered, vouched, rank[i], f, g.marker, mm_per_unit);
       if (pick == kNone && !unsure.empty()) pick = kUnsure;

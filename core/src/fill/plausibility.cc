@@ -528,4 +528,31 @@ std::vector<std::uint8_t> BeyondTheData(const Trial& input, const FillOptions& o
   return out;
 }
 
+std::vector<std::uint8_t> PinnedByPartners(const Trial& input) {
+  const std::size_t frames = input.frames, n = input.markers();
+  std::vector<std::uint8_t> out(frames * n, 0);
+  Eigen::Vector3d lo, hi;
+  MeasuredBox(input, lo, hi);
+  if (!std::isfinite(lo[0])) return out;
+  const double narrow = kSigmaShare * (hi - lo).norm();  // in the trial's units, as the partners' ranges
+  const std::vector<std::size_t> stat_frames = StatisticsFrames(frames);
+  std::vector<std::vector<std::size_t>> narrow_of(n);  // each marker's partners with a narrow range
+  std::vector<std::uint8_t> has_partners(n, 0);
+  for (const Gap& g : FindGaps(input)) {
+    const std::size_t m = g.marker;
+    if (!has_partners[m]) {
+      for (const Partner& q : SteadiestPartners(input, m, stat_frames))
+        if (q.hi - q.lo <= narrow) narrow_of[m].push_back(q.marker);
+      has_partners[m] = 1;
+    }
+    if (narrow_of[m].size() < kPinningPartners) continue;
+    for (std::size_t f = g.first; f <= g.last; ++f) {
+      std::size_t measured = 0;
+      for (std::size_t q : narrow_of[m]) measured += Present(input, f, q);
+      out[f * n + m] = measured >= kPinningPartners;
+    }
+  }
+  return out;
+}
+
 }  // namespace gapfill

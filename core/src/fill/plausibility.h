@@ -74,6 +74,14 @@ double SigmaLimitMm(const Trial& input);
 // included. What the other rules remove depends on the estimate, so a method may still leave a sample marked 0.
 std::vector<std::uint8_t> BeyondTheData(const Trial& input, const FillOptions& options);
 
+// The missing samples of `input` that its data check closely (frames × markers): 1 where at least three of the
+// marker's steadiest partners are measured in the sample's frame whose allowed distance range (the range the trial
+// measured, widened by the guard's tolerance) is at most 5 % of the measured volume's diagonal wide, the bound rule
+// 6 puts on σ. A sample that passes their distances lies, along the direction to each, within that width of where
+// the data allow it, up to a mirror image (which the orientation rule leaves where it is far); 0 elsewhere,
+// measured samples included. auto lets such partners vouch for a sample only one candidate filled.
+std::vector<std::uint8_t> PinnedByPartners(const Trial& input);
+
 // The reason text of a code (kMethod has none: the method's reason is used).
 std::string LeftCodeText(LeftCode code, const FillOptions& options);
 
