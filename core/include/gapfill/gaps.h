@@ -16,6 +16,10 @@ struct Gap {
   bool operator==(const Gap& o) const { return marker == o.marker && first == o.first && last == o.last; }
 };
 
+// Whether `g` runs to the first or the last frame of a trial of `frames` frames: the marker's own samples then lie
+// on one side of it only (or on none), and nothing measured after (before) it holds a fill to the marker.
+inline bool RunsToAnEnd(const Gap& g, std::size_t frames) { return g.first == 0 || g.last + 1 >= frames; }
+
 // Every run of kMissing samples, ordered by marker, then by first frame.
 std::vector<Gap> FindGaps(const Trial& trial);
 

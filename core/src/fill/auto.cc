@@ -188,7 +188,7 @@ std::string LeftReason(std::size_t pick, const std::vector<std::string>& names,
            names.front() + " estimates no error of its own there or one that puts 2σ beyond 100 mm (or beyond 10 % " +
            "of the measured volume's diagonal), fewer than three of the marker's steadiest partners with a distance " +
            "range narrower than 5 % of that diagonal are measured there, and " +
-           (g.first == 0 || g.last + 1 == frames
+           (RunsToAnEnd(g, frames)
                 ? std::string("the gap runs to the trial's ") + (g.first == 0 ? "start" : "end") +
                       ", where the marker's own samples lie on one side only and vouch for no estimate"
                 : std::string("the marker's own samples are more than ") + horizon_text +
@@ -566,7 +566,7 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
     auto own_sigma = [&](std::size_t c, std::size_t k) {  // its own σ there, else its ranked RMSE
       return std::isfinite(own(c, k)) ? own(c, k) : rank[i][c];
     };
-    const bool one_sided = g.first == 0 || g.last + 1 == trial.frames;  // the marker's samples on one side only
+    const bool one_sided = RunsToAnEnd(g, trial.frames);  // the marker's samples on one side only
     std::vector<std::size_t> offered;              // the candidates that filled the sample, best-ranked first
     std::vector<std::size_t> unsure;               // those that filled it but whose own σ there is too large
     std::vector<std::size_t> dissent;              // of those, the ones far from a lone offered candidate

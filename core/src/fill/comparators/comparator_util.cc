@@ -56,7 +56,7 @@ GapAction BeginGap(const Trial& trial, MethodContext& ctx, std::size_t i, std::s
     ctx.reasons[i] = "the marker has no valid sample at all";
     return GapAction::kSkip;
   }
-  if (edge_reason && (g.first == 0 || g.last + 1 >= trial.frames)) {
+  if (edge_reason && RunsToAnEnd(g, trial.frames)) {
     ctx.reasons[i] = edge_reason;
     return GapAction::kSkip;
   }

@@ -18,7 +18,7 @@ void FillLinear(Trial& trial, MethodContext& ctx) {
     const Gap& g = ctx.gaps[i];
     if (i % 64 == 0 && !ctx.progress.Update(static_cast<double>(i) / ctx.gaps.size(), "linear interpolation"))
       return;
-    if (g.first == 0 || g.last + 1 >= trial.frames) {
+    if (RunsToAnEnd(g, trial.frames)) {
       ctx.reasons[i] = g.length() == trial.frames ? "the marker has no valid sample at all"
                                                   : "linear interpolation needs valid samples on both sides";
       continue;
