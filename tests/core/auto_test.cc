@@ -107,6 +107,19 @@ Trial SlidingCluster(std::size_t frames, double amplitude_mm = 120.0, double hz 
   return t;
 }
 
+// SlidingCluster with a sixth marker, M6, sliding with M1 20 mm from it: one partner whose distance to M1 never
+// varies, so that the guard checks M1 closely however far it slides against the other four.
+Trial SlidingClusterWithCompanion(std::size_t frames) {
+  const Trial five = SlidingCluster(frames);
+  Trial t = testing::RigidClusterTrial(frames, 6);
+  for (std::size_t f = 0; f < frames; ++f) {
+    for (std::size_t m = 0; m < 5; ++m)
+      for (int k = 0; k < 3; ++k) t.at(f, m)[k] = five.at(f, m)[k];
+    for (int k = 0; k < 3; ++k) t.at(f, 5)[k] = five.at(f, 0)[k] + (k == 0 ? 20.0 : 0.0);
+  }
+  return t;
+}
+
 // What `method` alone says of its error over the first gap of `t` (GapReport::sigma_mm).
 std::vector<double> OwnSigma(const Trial& t, const char* method) {
   FillOptions o;
@@ -259,8 +272,9 @@ TEST(AutoFill, BetweenMeasuredSamplesACandidatesLargeSigmaDoesNotStopIt) {
   // The same sliding marker, its gap now in the middle: the guard holds a fill there to the marker's samples on
   // both sides (its speed rule), and auto's σ bound is for gaps that run to an end. rigid and gomes2021_rigid
   // agree across the gap although both put 2σ beyond 10 % of the measured volume's diagonal mid-gap, as on the
-  // paper's knock-outs, where the same bound in middle gaps left fills with a median error of 46 mm.
-  Trial t = SlidingCluster(400);
+  // paper's knock-outs, where the same bound in middle gaps left fills with a median error of 46 mm. M1's companion
+  // keeps the guard's own σ rule out of it: one of M1's partners checks it closely.
+  Trial t = SlidingClusterWithCompanion(400);
   testing::RemoveSamples(t, 0, 150, 269);
   const std::vector<bool> unsure_frames = BothUnsure(t);
   ASSERT_EQ(unsure_frames.size(), 120u);

@@ -81,20 +81,6 @@ TEST(PcaFill, NeedsOtherMarkersPresentWhileTheMarkerIsMissing) {
   EXPECT_EQ(r.report.gaps[0].reason, "pca needs other markers present while this one is missing");
 }
 
-// The method itself, without Fill()'s guard: fills `trial` in place and returns each gap's σ (FindGaps order).
-std::vector<std::vector<double>> RunPcaAlone(Trial& trial) {
-  std::vector<Gap> gaps = FindGaps(trial);
-  std::vector<std::string> reasons(gaps.size()), chosen(gaps.size()), notes;
-  std::vector<std::vector<LeftStretch>> stretches(gaps.size());
-  std::vector<double> estimates(gaps.size());
-  Progress progress;
-  const FillOptions options = Pca();
-  std::vector<std::vector<double>> sigmas(gaps.size());
-  MethodContext ctx{options, nullptr, gaps, reasons, stretches, chosen, estimates, sigmas, notes, progress};
-  FindMethod("pca")->run(trial, ctx);
-  return sigmas;
-}
-
 // An ill-conditioned case: one neighbour holds still against the others (its body-frame coordinates vary by 1e-7 mm)
 // on every training frame, the marker's own motion is correlated with that wobble, and the neighbour moves 40 mm
 // while the marker is missing. Normalising by that SD made every score of
@@ -118,7 +104,7 @@ TEST(PcaFill, StaysBoundedWhenANeighbourHeldStillInTrainingAndMovesInTheGap) {
   }
   testing::RemoveSamples(t, target, 120, 159);
   const Trial input = t;
-  RunPcaAlone(t);
+  testing::RunMethodAlone(Pca(), t);
   double worst = 0.0, reach = 0.0;
   for (std::size_t f = 0; f < input.frames; ++f)
     for (std::size_t m = 0; m < input.markers(); ++m)
@@ -244,7 +230,7 @@ TEST(PcaFill, ItsSigmaGrowsWhereTheNeighboursPostureLiesFarAlongWhatTheTrainingF
   // partners are all hidden, where only this σ stands between pca and a sample hundreds of millimetres off.
   Trial t = Hinge(true);
   const Trial truth = Hinge(false);
-  const std::vector<std::vector<double>> sigmas = RunPcaAlone(t);
+  const std::vector<std::vector<double>> sigmas = testing::RunMethodAlone(Pca(), t);
   ASSERT_EQ(sigmas.size(), 2u);
   double usual_sigma = 0.0, usual_error = 0.0;
   for (std::size_t k = 0; k < 60; ++k) {

@@ -255,11 +255,59 @@ TEST(GuardedFill, LeavesSamplesWhoseOwnSigmaPutsTwoSigmaBeyondTheVolumesMarginWh
   const FillResult kept = GuardedFill(input, FillOptions{}, {}, nullptr, TruthWithSigma(truth, 150.0));
   EXPECT_EQ(kept.report.gaps[0].filled_samples, kGapLast - kGapFirst + 1);
 
-  // With three partners measured (C back in the gap) their distances check the sample, and σ does not decide.
+  // With three partners measured (A back in the gap), one of them with a narrow range (A, 50 mm away: the 1 m
+  // partners' ranges are 400 mm wide), their distances check the sample, and σ does not decide.
   Trial checked = truth;
-  for (std::size_t m : {kX, kA, kB, kD}) Remove(checked, m, kGapFirst, kGapLast);
+  for (std::size_t m : {kX, kB, kC, kD}) Remove(checked, m, kGapFirst, kGapLast);
   const FillResult pinned = GuardedFill(checked, FillOptions{}, {}, nullptr, TruthWithSigma(truth, 250.0));
   EXPECT_EQ(pinned.report.gaps[0].filled_samples, kGapLast - kGapFirst + 1);
+}
+
+TEST(GuardedFill, LeavesSamplesWhoseOwnSigmaPutsTwoSigmaBeyondTheMarginWhereNoPartnerMeasuredChecksThemClosely) {
+  // X swinging 300 mm up and down: all six of its partners are measured in the gap, but the distance ranges the
+  // trial allows them are wider than 5 % of the measured volume's diagonal (x -1000 to 2000, y ±1000, z -800 to
+  // 1300 mm: 4.17 m, so 209 mm). Passing their distances then confines a sample that closely in no direction,
+  // and the method's own σ decides, as where fewer than three partners are measured: 250 mm puts 2σ beyond the
+  // margin, 150 mm does not.
+  auto swinging = [](bool with_a) {
+    Trial t = Body();
+    for (std::size_t f = 0; f < kFrames; ++f)
+      for (std::size_t m : {kX, kA})
+        if (m == kX || with_a) t.at(f, m)[2] += 300.0 * std::sin(0.02 * static_cast<double>(f));
+    return t;
+  };
+  const Trial truth = swinging(false);
+  Trial input = truth;
+  Remove(input, kX, kGapFirst, kGapLast);
+  const std::size_t gap = kGapLast - kGapFirst + 1;
+  const FillResult r = GuardedFill(input, FillOptions{}, {}, nullptr, TruthWithSigma(truth, 250.0));
+  const GapReport& x = r.report.gaps[0];
+  ASSERT_EQ(x.gap.marker, kX);
+  EXPECT_EQ(x.filled_samples, 0u);
+  EXPECT_NE(x.reason.find("none of the marker's steadiest partners measured there has a distance range narrower "
+                          "than 5 % of the diagonal of the trial's measured volume"),
+            std::string::npos)
+      << x.reason;
+  EXPECT_EQ(GuardedFill(input, FillOptions{}, {}, nullptr, TruthWithSigma(truth, 150.0)).report.samples_filled, gap);
+
+  // auto guards its candidates without this reading (a candidate's sample there still disagrees with the others).
+  {
+    Trial out = truth;
+    for (std::size_t f = kGapFirst; f <= kGapLast; ++f) out.state[out.sample(f, kX)] = SampleState::kFilled;
+    std::vector<LeftCode> codes(input.state.size(), LeftCode::kNone);
+    KeepPlausible(input, FillOptions{}, {x.gap}, {std::vector<double>(gap, 250.0)}, out, codes,
+                  /*sigma_where_partners_loose=*/false);
+    std::size_t kept = 0;
+    for (std::size_t f = kGapFirst; f <= kGapLast; ++f) kept += out.state_at(f, kX) == SampleState::kFilled;
+    EXPECT_EQ(kept, gap);
+  }
+
+  // A swinging with X keeps their distance at 50 mm: one partner with a narrow range, and σ does not decide.
+  const Trial with_a = swinging(true);
+  Trial checked = with_a;
+  Remove(checked, kX, kGapFirst, kGapLast);
+  EXPECT_EQ(GuardedFill(checked, FillOptions{}, {}, nullptr, TruthWithSigma(with_a, 250.0)).report.samples_filled,
+            gap);
 }
 
 TEST(GuardedFill, AMarkerSeenOnTooFewFramesIsFilledOnlyWithinTheHorizonHoweverSmallItsSigma) {

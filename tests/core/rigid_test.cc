@@ -118,14 +118,15 @@ TEST(RigidFill, EstimatesItsErrorFromHowWellTheRigidModelHoldsWhereTheMarkerIsMe
     const double slide = 120.0 * std::sin(2.0 * M_PI * 0.4 * (static_cast<double>(f) - 219.0) / 100.0);
     for (int k = 0; k < 3; ++k) sliding.at(f, 0)[k] += slide * along[k];
   }
+  // What rigid itself says, before the guard leaves the samples whose σ puts them as far off as a sample outside
+  // the measured volume (with every partner of M1 sliding, none checks it closely).
   const Trial truth = sliding;
   testing::RemoveSamples(sliding, 0, 220, 299);
-  const FillResult r = Fill(sliding, Rigid());
-  const std::vector<double>& sigma = r.report.gaps[0].sigma_mm;
+  const std::vector<double> sigma = testing::RunMethodAlone(Rigid(), sliding)[0];
   ASSERT_EQ(sigma.size(), 80u);
   std::size_t within = 0;
   for (std::size_t f = 220; f <= 299; ++f) {
-    const double e = testing::MaxErrorMm(truth, r.trial, 0, f, f);
+    const double e = testing::MaxErrorMm(truth, sliding, 0, f, f);
     within += e <= 2.0 * sigma[f - 220];
   }
   EXPECT_GE(within, 76u) << "of 80 samples within 2σ of the truth";
@@ -161,19 +162,18 @@ TEST(RigidFill, ItsErrorGrowsWhereTheDonorsTurnFartherThanOnAnyFrameChecked) {
     }
   const Trial truth = t;
   testing::RemoveSamples(t, 0, 220, 299);
-  const FillResult r = Fill(t, Rigid());
-  const std::vector<double>& sigma = r.report.gaps[0].sigma_mm;
+  const std::vector<double> sigma = testing::RunMethodAlone(Rigid(), t)[0];  // rigid's own account, unguarded
   ASSERT_EQ(sigma.size(), 80u);
   std::size_t filled = 0, within = 0;
   double worst = 0.0;
   for (std::size_t f = 220; f <= 299; ++f) {
-    if (r.trial.state_at(f, 0) != SampleState::kFilled) continue;  // left by the guard's rule 6: σ said so
-    const double e = testing::MaxErrorMm(truth, r.trial, 0, f, f);
+    if (t.state_at(f, 0) != SampleState::kFilled) continue;
+    const double e = testing::MaxErrorMm(truth, t, 0, f, f);
     ++filled;
     within += e <= 2.0 * sigma[f - 220];
     worst = std::max(worst, e);
   }
-  EXPECT_GE(filled, 60u);
+  EXPECT_EQ(filled, 80u);  // unguarded, rigid fills every frame
   EXPECT_GE(within, filled - filled / 20) << "of " << filled << " samples within 2σ of the truth";
   EXPECT_GT(worst, 50.0);  // the fill is far off, and σ says so
 }

@@ -17,6 +17,18 @@ std::vector<std::string> EveryMethodName() {
   return names;
 }
 
+std::vector<std::vector<double>> RunMethodAlone(const FillOptions& options, Trial& trial) {
+  const std::vector<Gap> gaps = FindGaps(trial);
+  std::vector<std::string> reasons(gaps.size()), chosen(gaps.size()), notes;
+  std::vector<std::vector<LeftStretch>> stretches(gaps.size());
+  std::vector<double> estimates(gaps.size());
+  std::vector<std::vector<double>> sigmas(gaps.size());
+  Progress progress;
+  MethodContext ctx{options, nullptr, gaps, reasons, stretches, chosen, estimates, sigmas, notes, progress};
+  FindMethod(options.method)->run(trial, ctx);
+  return sigmas;
+}
+
 double RmseOverGaps(const Trial& filled, const Trial& truth, const std::vector<Gap>& gaps) {
   double sum = 0.0;
   std::size_t count = 0;

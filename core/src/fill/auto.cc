@@ -516,8 +516,10 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
   }
 
   // 4. Every candidate fills every gap once, from the input, and what it wrote passes Fill()'s guard on its own
-  //    (so that an implausible stretch of the best candidate goes to the next). Each gap then takes, sample by
-  //    sample, the best-ranked candidate that filled the sample (ties: the listed order).
+  //    (so that an implausible stretch of the best candidate goes to the next), but for σ's bound where only
+  //    loose partners are measured, which the guard applies to what auto writes (KeepPlausible: a candidate's
+  //    sample there still disagrees with the others). Each gap then takes, sample by sample, the best-ranked
+  //    candidate that filled the sample (ties: the listed order).
   std::vector<std::vector<std::size_t>> order(ng);
   for (std::size_t i = 0; i < ng; ++i) {
     for (std::size_t c = 0; c < nc; ++c) order[i].push_back(c);
@@ -542,7 +544,8 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
                                     0.9 + 0.1 * static_cast<double>(c + 1) / static_cast<double>(nc));
     if (!RunCandidate(candidates[c], filled[c], mine, ctx.calibration, sub, &reasons[c], &sigmas[c])) return;
     std::vector<LeftCode> codes(input.state.size(), LeftCode::kNone);
-    KeepPlausible(input, candidates[c].options, mine, sigmas[c], filled[c], codes);
+    KeepPlausible(input, candidates[c].options, mine, sigmas[c], filled[c], codes,
+                  /*sigma_where_partners_loose=*/false);
   }
   const double mm_per_unit = MillimetresPerUnit(trial.units);
   const std::size_t horizon = FramesIn(ctx.options.partnerless_horizon_s, trial.rate);

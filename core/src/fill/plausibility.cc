@@ -273,6 +273,10 @@ std::string LeftCodeText(LeftCode code, const FillOptions& o) {
       return "fewer than three of the marker's steadiest partners are measured there to check the estimate, and the "
              "method's own error estimate is too large: 2σ exceeds 10 % of the diagonal of the trial's measured "
              "volume, as far off as a sample outside it";
+    case LeftCode::kSigmaLoose:
+      return "none of the marker's steadiest partners measured there has a distance range narrower than 5 % of the "
+             "diagonal of the trial's measured volume to check the estimate closely, and the method's own error "
+             "estimate is too large: 2σ exceeds 10 % of that diagonal, as far off as a sample outside it";
     case LeftCode::kPartnerDistance:
       return "implausible estimate: its distances to the marker's steadiest partners leave the range the trial "
              "measured";
@@ -305,7 +309,8 @@ std::string LeftCodeText(LeftCode code, const FillOptions& o) {
 }
 
 void KeepPlausible(const Trial& input, const FillOptions& options, const std::vector<Gap>& gaps,
-                   const std::vector<std::vector<double>>& sigma_mm, Trial& out, std::vector<LeftCode>& codes) {
+                   const std::vector<std::vector<double>>& sigma_mm, Trial& out, std::vector<LeftCode>& codes,
+                   bool sigma_where_partners_loose) {
   const std::size_t frames = input.frames, n = input.markers();
   // Nothing non-finite is ever written, whatever else holds.
   for (std::size_t s = 0; s < out.state.size(); ++s) {
@@ -335,6 +340,7 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
   const double margin = kVolumeMargin * (hi - lo).norm();
   const double mirror_reach = kMirrorShare * (hi - lo).norm();
   const double sigma_limit_mm = SigmaLimit(lo, hi, input);
+  const double narrow = kSigmaShare * (hi - lo).norm();  // a partner's range that confines closely, in its units
   // A marker's own fastest step can miss the fastest moments of the trial when its gaps cover them, so the bound
   // is at least the median over the markers of their fastest steps.
   std::vector<double> steps;
@@ -396,21 +402,24 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
         Remove(out, f, m, LeftCode::kOutsideVolume, codes);
         continue;
       }
-      std::size_t checked = 0, outside = 0;
+      std::size_t checked = 0, outside = 0, close = 0;
       bool gross = false;
       for (const Partner& q : partners) {
         if (!Present(input, f, q.marker)) continue;
         ++checked;
+        close += q.hi - q.lo <= narrow;
         const double d = (p - At(input, f, q.marker)).norm();
         outside += d < q.lo || d > q.hi;
         const double wide = (kGrossTolerances - 1.0) * q.tol;
         gross = gross || d < q.lo - wide || d > q.hi + wide;
       }
       // Fewer than kPinningPartners measured leave a sphere or a circle of positions that passes their distances;
-      // there the method's own σ must vouch for the sample. NaN (no estimate) passes; an infinite σ does not.
+      // partners whose allowed ranges are all wider than the σ bound confine it to within that bound in no
+      // direction. There the method's own σ must vouch for the sample. NaN (no estimate) passes; an infinite σ
+      // does not.
       const double sigma = sigmas ? (*sigmas)[f - g.first] : std::numeric_limits<double>::quiet_NaN();
-      if (checked < kPinningPartners && sigma > sigma_limit_mm) {
-        Remove(out, f, m, LeftCode::kSigma, codes);
+      if ((checked < kPinningPartners || (close == 0 && sigma_where_partners_loose)) && sigma > sigma_limit_mm) {
+        Remove(out, f, m, checked < kPinningPartners ? LeftCode::kSigma : LeftCode::kSigmaLoose, codes);
         continue;
       }
       // The oriented triples measured in its frame: more than half of them on their other side is a mirror image,

@@ -6,9 +6,10 @@
 //    Hermite interpolation between them (never an extrapolation);
 //  - it lies inside the box of every measured sample of the trial, widened by 10 % of the box's diagonal;
 //  - where fewer than three of the marker's steadiest partners are measured in its frame (a sphere or a circle
-//    of positions then passes their distances) and the method estimated its error (σ, GapReport::sigma_mm),
-//    2σ stays within that same 10 % of the diagonal: a sample whose method says it may be that far off, with
-//    nothing measured to check it, is left, not written;
+//    of positions then passes their distances), or none of those measured has an allowed distance range at most
+//    5 % of that diagonal wide (their distances then confine it to within that in no direction), and the method
+//    estimated its error (σ, GapReport::sigma_mm), 2σ stays within that same 10 % of the diagonal: a sample whose
+//    method says it may be that far off, with nothing measured to check it closely, is left, not written;
 //  - one of the marker's steadiest partners is measured in its frame, or it is at most partnerless_horizon_s
 //    from the marker's own measured samples (nothing else then ties it to the body);
 //  - its distances to the marker's steadiest partners that are measured in its frame stay within the range the
@@ -44,6 +45,7 @@ enum class LeftCode : std::uint8_t {
   kDropoutOneSided,  // a frame of a brief drop-out, but the marker has no sample on one side of it
   kOutsideVolume,
   kSigma,            // too few partners to check it, and the method's own σ puts 2σ beyond the volume's margin
+  kSigmaLoose,       // partners measured, none with a range narrower than σ's bound, and σ beyond that bound
   kPartnerDistance,
   kMirrored,         // on the other side of most of its oriented partner triples (a mirror image)
   kNoPartner,        // none of the steadiest partners is measured there, beyond the extrapolation horizon
@@ -94,8 +96,14 @@ void ExtendLeft(std::vector<LeftStretch>& left, std::size_t frame, std::string r
 // measured samples those of `input`). `sigma_mm[i]` is the method's σ for the samples of `gaps[i]`
 // (MethodContext::sigma_mm: empty, or one value in mm per frame of the gap, NaN where it estimated none); both are
 // empty when the method estimates no σ. `codes` (frames × markers) receives the code of every sample the guard
-// removed; samples it keeps or writes are left as they are.
+// removed; samples it keeps or writes are left as they are. With `sigma_where_partners_loose` false, σ's bound is
+// applied only where fewer than three partners are measured, not where they are measured but none confines the
+// sample closely: auto guards its candidates so, and the guard then judges what auto wrote with auto's σ. A
+// candidate's sample that only loose partners check may be far off, but it is also the evidence that another
+// candidate there is (auto step 5: two candidates more than 100 mm apart write nothing); removed, it could not
+// disagree.
 void KeepPlausible(const Trial& input, const FillOptions& options, const std::vector<Gap>& gaps,
-                   const std::vector<std::vector<double>>& sigma_mm, Trial& out, std::vector<LeftCode>& codes);
+                   const std::vector<std::vector<double>>& sigma_mm, Trial& out, std::vector<LeftCode>& codes,
+                   bool sigma_where_partners_loose = true);
 
 }  // namespace gapfill
