@@ -310,6 +310,38 @@ TEST(GuardedFill, LeavesSamplesWhoseOwnSigmaPutsTwoSigmaBeyondTheMarginWhereNoPa
             gap);
 }
 
+TEST(GuardedFill, LeavesAShortStretchBetweenSamplesItLeftAsImplausible) {
+  // Two of X's partners measured in the gap, so that σ decides (rule 6): 250 mm puts 2σ beyond the margin on every
+  // frame but two stretches, frames 500-507 (0.08 s) and 540-551 (0.12 s), where the method says 150 mm. The
+  // first is no longer than 0.1 s, with samples the guard left on both sides: it goes with them. The second stays.
+  const Trial truth = Body();
+  Trial input = truth;
+  for (std::size_t m : {kX, kA, kB, kC, kD}) Remove(input, m, kGapFirst, kGapLast);
+  const FillMethod method = [&truth](Trial& out, MethodContext& ctx) {
+    for (std::size_t i = 0; i < ctx.gaps.size(); ++i) {
+      const Gap& g = ctx.gaps[i];
+      ctx.sigma_mm[i].assign(g.length(), 250.0);
+      for (std::size_t f = g.first; f <= g.last; ++f) {
+        const double* q = truth.at(f, g.marker);
+        double* p = out.at(f, g.marker);
+        for (int k = 0; k < 3; ++k) p[k] = q[k];
+        out.state[out.sample(f, g.marker)] = SampleState::kFilled;
+        if ((500 <= f && f <= 507) || (540 <= f && f <= 551)) ctx.sigma_mm[i][f - g.first] = 150.0;
+      }
+    }
+  };
+  const FillResult r = GuardedFill(input, FillOptions{}, {}, nullptr, method);
+  const GapReport& x = r.report.gaps[0];
+  ASSERT_EQ(x.gap.marker, kX);
+  EXPECT_EQ(x.filled_samples, 12u);
+  for (std::size_t f = 540; f <= 551; ++f) EXPECT_EQ(r.trial.state_at(f, kX), SampleState::kFilled) << f;
+  bool island_named = false;
+  for (const LeftStretch& s : x.left)
+    if (s.first == 500 && s.last == 507)
+      island_named = s.reason.find("a stretch of at most 0.1 s between frames where the estimate failed") == 0;
+  EXPECT_TRUE(island_named) << x.reason;
+}
+
 TEST(GuardedFill, AMarkerSeenOnTooFewFramesIsFilledOnlyWithinTheHorizonHoweverSmallItsSigma) {
   // Six measured frames: too few to know X's steady partners, as a ghost label seen for a moment. Nothing ties a
   // fill to the body beyond partnerless_horizon_s (20 frames), whatever the method says of its error.

@@ -236,7 +236,7 @@ test('"Explain this fill" in the main view explains the selected gap of a loaded
 // A recording with natural gaps whose gomes2021 fill the guard leaves in places where the method did estimate
 // (a partner-less stretch, σ too large with too few partners, a step too fast): explain has an estimate there.
 const guardedRecording = path.join(sharedData, 'formats/c3dorg_s26_qualisys_Capture0002.c3d');
-const GUARD_REASON = /^(implausible estimate|fewer than three of the marker's steadiest partners|none of the marker's steadiest partners)/;
+const GUARD_REASON = /^(implausible estimate|fewer than three of the marker's steadiest partners|none of the marker's steadiest partners|a stretch of at most 0\.1 s between frames)/;
 
 test('the lesson says when the fill leaves the sample it explains missing, and why, and not where the fill writes it', {
   skip: skipAll || (!fs.existsSync(guardedRecording) && `skipped: ${guardedRecording} is not there (the shared recordings are needed)`),

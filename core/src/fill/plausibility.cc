@@ -26,6 +26,9 @@ constexpr double kSigmaShare = kVolumeMargin / 2.0;
 // frame: a step no measured movement of the trial comes near, where a solver's frame-to-frame jitter does not
 // reach (docs/algorithm.md, "What the data support", rule 7: what 1 would cost).
 constexpr double kJumpFactor = 2.0;
+// A stretch of a fill at most this long, with samples the guard judged implausible or unsupported on both sides
+// of it inside the gap, is left too: the method reached it from the same state that failed on either side.
+constexpr double kIslandSeconds = 0.1;
 // Partners measured in a sample's frame that pin it down, up to a mirror image; with fewer the σ rule applies.
 constexpr std::size_t kPinningPartners = 3;
 // A partner's distance range is widened by the larger of kSpreadTolerance of its standard deviations and
@@ -303,6 +306,9 @@ std::string LeftCodeText(LeftCode code, const FillOptions& o) {
                          "travel at ") +
              buf + " times its fastest measured speed (twice plausibility_speed_factor), so these frames around "
                    "the jump are left";
+    case LeftCode::kIsland:
+      return "a stretch of at most 0.1 s between frames where the estimate failed the checks above: the method "
+             "reached it from the same state, and nothing continuous vouches for it";
     case LeftCode::kMaxGapFrames: return "";  // Fill() words it with the gap's length
   }
   return "";
@@ -482,6 +488,30 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
         do ++hi; while (hi <= last && !Present(out, static_cast<std::size_t>(hi), m));
       }
       f = hi;
+    }
+  }
+
+  // Islands: a stretch of at most kIslandSeconds of a fill that the guard left samples of on both sides.
+  const std::size_t island = FramesIn(kIslandSeconds, input.rate);
+  auto judged = [&](std::size_t f, std::size_t m) {  // left by one of the rules above that reads the estimate
+    switch (codes[out.sample(f, m)]) {
+      case LeftCode::kNonFinite: case LeftCode::kOutsideVolume: case LeftCode::kSigma: case LeftCode::kSigmaLoose:
+      case LeftCode::kPartnerDistance: case LeftCode::kMirrored: case LeftCode::kNoPartner:
+      case LeftCode::kNoPartnerKnown: case LeftCode::kSpeed: case LeftCode::kJump:
+        return true;
+      default:
+        return false;
+    }
+  };
+  for (const Gap& g : FindGaps(input)) {
+    const std::size_t m = g.marker;
+    for (std::size_t f = g.first + 1; f < g.last; ++f) {
+      if (out.state_at(f, m) != SampleState::kFilled || !judged(f - 1, m)) continue;
+      std::size_t end = f;  // one past the stretch
+      while (end <= g.last && out.state_at(end, m) == SampleState::kFilled) ++end;
+      if (end <= g.last && end - f <= island && judged(end, m))
+        for (std::size_t k = f; k < end; ++k) Remove(out, k, m, LeftCode::kIsland, codes);
+      f = end;
     }
   }
 

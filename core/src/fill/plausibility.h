@@ -22,7 +22,9 @@
 //    could travel in the frames between at plausibility_speed_factor × its fastest measured speed, plus a slack
 //    for the step onto the gap;
 //  - no two consecutive samples of the fill lie farther apart than twice that bound: a hole is cut around a jump
-//    until the two sides could be joined at the bound.
+//    until the two sides could be joined at the bound;
+//  - it is not in a stretch of the fill of at most 0.1 s with samples these rules left on both sides of it inside
+//    the gap (the method reached it from the same state that failed on either side).
 // The rest stays missing, each sample with its reason.
 #pragma once
 
@@ -52,6 +54,7 @@ enum class LeftCode : std::uint8_t {
   kNoPartnerKnown,   // the marker has no partner (too few frames measured with any other), beyond the horizon
   kSpeed,
   kJump,             // two consecutive samples of the fill farther apart than twice the speed bound allows
+  kIsland,           // a short stretch of the fill with samples left by the rules above on both sides
   kMaxGapFrames,
 };
 
