@@ -307,7 +307,7 @@ std::string LeftCodeText(LeftCode code, const FillOptions& o) {
              buf + " times its fastest measured speed (twice plausibility_speed_factor), so these frames around "
                    "the jump are left";
     case LeftCode::kIsland:
-      return "a stretch of at most 0.1 s between frames where the estimate failed the checks above: the method "
+      return "a stretch of at most 0.1 s between frames where the estimate failed the guard's checks: the method "
              "reached it from the same state, and nothing continuous vouches for it";
     case LeftCode::kMaxGapFrames: return "";  // Fill() words it with the gap's length
   }
