@@ -5,6 +5,7 @@
 #include <cstring>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gapfill/fill.h"
@@ -64,15 +65,7 @@ void ExpectMeasuredUntouchedAndMissingFilled(const Trial& in, const Trial& out) 
 // Calls the method directly, without Fill()'s safety net, so that the method itself is shown to fill every gap.
 Trial RunMethodDirectly(const Trial& in, const FillOptions& options, ProgressFn fn = {}) {
   Trial out = in;
-  const auto gaps = FindGaps(in);
-  std::vector<std::string> reasons(gaps.size()), chosen(gaps.size()), notes;
-  std::vector<std::vector<LeftStretch>> stretches(gaps.size());
-  std::vector<double> estimates(gaps.size());
-  const Trial* calibration = nullptr;
-  Progress progress(std::move(fn), 0.0);  // every update reaches fn
-  std::vector<std::vector<double>> sigmas(gaps.size());
-  MethodContext ctx{options, calibration, gaps, reasons, stretches, chosen, estimates, sigmas, notes, progress};
-  FindMethod("gomes2021")->run(out, ctx);
+  testing::RunMethodAlone(options, out, std::move(fn));
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <utility>
 
 #include "gtest/gtest.h"
 #include "synthetic.h"
@@ -17,13 +18,13 @@ std::vector<std::string> EveryMethodName() {
   return names;
 }
 
-std::vector<std::vector<double>> RunMethodAlone(const FillOptions& options, Trial& trial) {
+std::vector<std::vector<double>> RunMethodAlone(const FillOptions& options, Trial& trial, ProgressFn progress_fn) {
   const std::vector<Gap> gaps = FindGaps(trial);
   std::vector<std::string> reasons(gaps.size()), chosen(gaps.size()), notes;
   std::vector<std::vector<LeftStretch>> stretches(gaps.size());
   std::vector<double> estimates(gaps.size());
   std::vector<std::vector<double>> sigmas(gaps.size());
-  Progress progress;
+  Progress progress(std::move(progress_fn), 0.0);  // every update reaches the callback
   MethodContext ctx{options, nullptr, gaps, reasons, stretches, chosen, estimates, sigmas, notes, progress};
   FindMethod(options.method)->run(trial, ctx);
   return sigmas;

@@ -31,9 +31,9 @@ double RmseOverGaps(const Trial& filled, const Trial& truth, const std::vector<G
 std::vector<std::string> EveryMethodName();
 
 // options.method itself, without Fill()'s guard: fills `trial` in place and returns the σ it reports for each gap
-// (FindGaps order; empty for a gap it estimates none of). For tests of what a method says of its own error, which
-// the guard would otherwise cut where that error is large.
-std::vector<std::vector<double>> RunMethodAlone(const FillOptions& options, Trial& trial);
+// (FindGaps order; empty for a gap it estimates none of). For tests of what a method does and says of its own
+// error, which the guard would otherwise cut where that error is large. `progress`, when given, sees every update.
+std::vector<std::vector<double>> RunMethodAlone(const FillOptions& options, Trial& trial, ProgressFn progress = {});
 
 // `markers` markers whose coordinates are fixed linear mixtures of `components` smooth latent signals (sines of
 // different frequencies) plus a fixed offset per marker, in mm, every sample measured: the centred data has rank
