@@ -62,6 +62,11 @@ struct Partner {
   double tol;     // that tolerance
 };
 
+// Whether a partner checks a sample closely: its allowed range is at most kSigmaShare of the measured volume's
+// `diagonal` wide (in the trial's units, as the range), the bound rule 6 puts on σ. Rule 6 lets σ decide where no
+// measured partner does; PinnedByPartners needs three that do.
+bool ChecksClosely(const Partner& q, double diagonal) { return q.hi - q.lo <= kSigmaShare * diagonal; }
+
 // How many of the frames read a statistic of a marker with others needs: at least 10, or 2 % of them.
 double EnoughFrames(const std::vector<std::size_t>& frames) {
   return std::max(10.0, 0.02 * static_cast<double>(frames.size()));
@@ -343,10 +348,10 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
       }
     }
   if (!std::isfinite(lo[0])) return;  // nothing measured: no method fills anything
-  const double margin = kVolumeMargin * (hi - lo).norm();
-  const double mirror_reach = kMirrorShare * (hi - lo).norm();
+  const double diagonal = (hi - lo).norm();  // of the measured volume, in the trial's units
+  const double margin = kVolumeMargin * diagonal;
+  const double mirror_reach = kMirrorShare * diagonal;
   const double sigma_limit_mm = SigmaLimit(lo, hi, input);
-  const double narrow = kSigmaShare * (hi - lo).norm();  // a partner's range that confines closely, in its units
   // A marker's own fastest step can miss the fastest moments of the trial when its gaps cover them, so the bound
   // is at least the median over the markers of their fastest steps.
   std::vector<double> steps;
@@ -413,7 +418,7 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
       for (const Partner& q : partners) {
         if (!Present(input, f, q.marker)) continue;
         ++checked;
-        close += q.hi - q.lo <= narrow;
+        close += ChecksClosely(q, diagonal);
         const double d = (p - At(input, f, q.marker)).norm();
         outside += d < q.lo || d > q.hi;
         const double wide = (kGrossTolerances - 1.0) * q.tol;
@@ -573,7 +578,7 @@ std::vector<std::uint8_t> PinnedByPartners(const Trial& input) {
   Eigen::Vector3d lo, hi;
   MeasuredBox(input, lo, hi);
   if (!std::isfinite(lo[0])) return out;
-  const double narrow = kSigmaShare * (hi - lo).norm();  // in the trial's units, as the partners' ranges
+  const double diagonal = (hi - lo).norm();
   const std::vector<std::size_t> stat_frames = StatisticsFrames(frames);
   std::vector<std::vector<std::size_t>> narrow_of(n);  // each marker's partners with a narrow range
   std::vector<std::uint8_t> has_partners(n, 0);
@@ -581,7 +586,7 @@ std::vector<std::uint8_t> PinnedByPartners(const Trial& input) {
     const std::size_t m = g.marker;
     if (!has_partners[m]) {
       for (const Partner& q : SteadiestPartners(input, m, stat_frames))
-        if (q.hi - q.lo <= narrow) narrow_of[m].push_back(q.marker);
+        if (ChecksClosely(q, diagonal)) narrow_of[m].push_back(q.marker);
       has_partners[m] = 1;
     }
     if (narrow_of[m].size() < kPinningPartners) continue;
