@@ -386,6 +386,18 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
     return it != sigma_of.end() && it->first == key ? it->second : nullptr;
   };
 
+  // Islands (rule 9): a stretch of at most kIslandSeconds of a fill that the guard left samples of on both sides.
+  const std::size_t island = FramesIn(kIslandSeconds, input.rate);
+  auto judged = [&](std::size_t f, std::size_t m) {  // left by a rule that read the estimate (not a drop-out)
+    switch (codes[out.sample(f, m)]) {
+      case LeftCode::kNonFinite: case LeftCode::kOutsideVolume: case LeftCode::kSigma: case LeftCode::kSigmaLoose:
+      case LeftCode::kPartnerDistance: case LeftCode::kMirrored: case LeftCode::kNoPartner:
+      case LeftCode::kNoPartnerKnown: case LeftCode::kSpeed: case LeftCode::kJump:
+        return true;
+      default:
+        return false;
+    }
+  };
   const std::size_t alone = FramesIn(options.partnerless_horizon_s, input.rate);
   std::vector<std::vector<Partner>> partners_of(n);
   std::vector<std::vector<Triple>> triples_of(n);
@@ -494,22 +506,9 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
       }
       f = hi;
     }
-  }
 
-  // Islands: a stretch of at most kIslandSeconds of a fill that the guard left samples of on both sides.
-  const std::size_t island = FramesIn(kIslandSeconds, input.rate);
-  auto judged = [&](std::size_t f, std::size_t m) {  // left by one of the rules above that reads the estimate
-    switch (codes[out.sample(f, m)]) {
-      case LeftCode::kNonFinite: case LeftCode::kOutsideVolume: case LeftCode::kSigma: case LeftCode::kSigmaLoose:
-      case LeftCode::kPartnerDistance: case LeftCode::kMirrored: case LeftCode::kNoPartner:
-      case LeftCode::kNoPartnerKnown: case LeftCode::kSpeed: case LeftCode::kJump:
-        return true;
-      default:
-        return false;
-    }
-  };
-  for (const Gap& g : FindGaps(input)) {
-    const std::size_t m = g.marker;
+    // Then islands: a stretch of at most `island` frames, with samples the rules above left on both sides of it
+    // inside the gap, goes too.
     for (std::size_t f = g.first + 1; f < g.last; ++f) {
       if (out.state_at(f, m) != SampleState::kFilled || !judged(f - 1, m)) continue;
       std::size_t end = f;  // one past the stretch
