@@ -225,6 +225,28 @@ LeftCode DropoutCode(std::size_t a, std::size_t b, std::size_t frames, std::size
                                    : LeftCode::kDropoutOneSided;
 }
 
+// Each marker's steadiest partners in `t`, found on first use over StatisticsFrames: the guard's entry points
+// walk the gaps, and a marker with several gaps needs them once.
+class PartnerTable {
+ public:
+  explicit PartnerTable(const Trial& t) : t_(t), frames_(StatisticsFrames(t.frames)), of_(t.markers()),
+                                          found_(t.markers(), 0) {}
+  const std::vector<Partner>& Of(std::size_t m) {
+    if (!found_[m]) {
+      of_[m] = SteadiestPartners(t_, m, frames_);
+      found_[m] = 1;
+    }
+    return of_[m];
+  }
+  const std::vector<std::size_t>& frames() const { return frames_; }
+
+ private:
+  const Trial& t_;
+  std::vector<std::size_t> frames_;
+  std::vector<std::vector<Partner>> of_;
+  std::vector<std::uint8_t> found_;
+};
+
 // Rule 4: whether a sample at frame f of gap g is tied to the body, by a partner measured in its frame or by the
 // marker's own samples within `alone` frames.
 bool TiedToBody(const Trial& input, const std::vector<Partner>& partners, const Gap& g, std::size_t f,
@@ -363,8 +385,6 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
     typical_step = steps[steps.size() / 2];
   }
 
-  const std::vector<std::size_t> stat_frames = StatisticsFrames(frames);
-
   // The whole-body drop-outs: whatever a method wrote in them goes (a brief one is interpolated in 4).
   const std::vector<std::pair<std::size_t, std::size_t>> dropouts = Dropouts(input);
   const std::size_t brief = FramesIn(options.dropout_interpolation_s, input.rate);
@@ -399,9 +419,9 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
     }
   };
   const std::size_t alone = FramesIn(options.partnerless_horizon_s, input.rate);
-  std::vector<std::vector<Partner>> partners_of(n);
+  PartnerTable partners_of(input);
   std::vector<std::vector<Triple>> triples_of(n);
-  std::vector<std::uint8_t> has_partners(n, 0);
+  std::vector<std::uint8_t> has_triples(n, 0);
   for (const Gap& g : FindGaps(input)) {
     const std::size_t m = g.marker;
     bool any_filled = false;
@@ -411,12 +431,11 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
 
     // 1. The volume, the partners and their orientation (found once per marker, whichever of its gaps needs them
     // first).
-    if (!has_partners[m]) {
-      partners_of[m] = SteadiestPartners(input, m, stat_frames);
-      triples_of[m] = OrientedTriples(input, m, partners_of[m], stat_frames);
-      has_partners[m] = 1;
+    const std::vector<Partner>& partners = partners_of.Of(m);
+    if (!has_triples[m]) {
+      triples_of[m] = OrientedTriples(input, m, partners, partners_of.frames());
+      has_triples[m] = 1;
     }
-    const std::vector<Partner>& partners = partners_of[m];
     const std::vector<double>* sigmas = sigmas_of(g);
     for (std::size_t f = g.first; f <= g.last; ++f) {
       if (out.state_at(f, m) != SampleState::kFilled) continue;
@@ -555,19 +574,11 @@ std::vector<std::uint8_t> BeyondTheData(const Trial& input, const FillOptions& o
       for (std::size_t m = 0; m < n && !interpolated; ++m) out[f * n + m] = 1;
     }
   }
-  const std::vector<std::size_t> stat_frames = StatisticsFrames(frames);
   const std::size_t alone = FramesIn(options.partnerless_horizon_s, input.rate);
-  std::vector<std::vector<Partner>> partners_of(n);
-  std::vector<std::uint8_t> has_partners(n, 0);
-  for (const Gap& g : FindGaps(input)) {
-    const std::size_t m = g.marker;
-    if (!has_partners[m]) {
-      partners_of[m] = SteadiestPartners(input, m, stat_frames);
-      has_partners[m] = 1;
-    }
+  PartnerTable partners_of(input);
+  for (const Gap& g : FindGaps(input))
     for (std::size_t f = g.first; f <= g.last; ++f)
-      if (!brief_dropout[f] && !TiedToBody(input, partners_of[m], g, f, alone)) out[f * n + m] = 1;
-  }
+      if (!brief_dropout[f] && !TiedToBody(input, partners_of.Of(g.marker), g, f, alone)) out[f * n + g.marker] = 1;
   return out;
 }
 
@@ -578,20 +589,17 @@ std::vector<std::uint8_t> PinnedByPartners(const Trial& input) {
   MeasuredBox(input, lo, hi);
   if (!std::isfinite(lo[0])) return out;
   const double diagonal = (hi - lo).norm();
-  const std::vector<std::size_t> stat_frames = StatisticsFrames(frames);
-  std::vector<std::vector<std::size_t>> narrow_of(n);  // each marker's partners with a narrow range
-  std::vector<std::uint8_t> has_partners(n, 0);
+  PartnerTable partners_of(input);
+  std::vector<std::size_t> narrow;  // the gap's marker's partners with a narrow range
   for (const Gap& g : FindGaps(input)) {
     const std::size_t m = g.marker;
-    if (!has_partners[m]) {
-      for (const Partner& q : SteadiestPartners(input, m, stat_frames))
-        if (ChecksClosely(q, diagonal)) narrow_of[m].push_back(q.marker);
-      has_partners[m] = 1;
-    }
-    if (narrow_of[m].size() < kPinningPartners) continue;
+    narrow.clear();
+    for (const Partner& q : partners_of.Of(m))
+      if (ChecksClosely(q, diagonal)) narrow.push_back(q.marker);
+    if (narrow.size() < kPinningPartners) continue;
     for (std::size_t f = g.first; f <= g.last; ++f) {
       std::size_t measured = 0;
-      for (std::size_t q : narrow_of[m]) measured += Present(input, f, q);
+      for (std::size_t q : narrow) measured += Present(input, f, q);
       out[f * n + m] = measured >= kPinningPartners;
     }
   }
