@@ -116,7 +116,7 @@ TEST(PcaFill, StaysBoundedWhenANeighbourHeldStillInTrainingAndMovesInTheGap) {
   EXPECT_LT(worst, 2.0 * reach) << "the reconstruction left the trial's extent";
 }
 
-TEST(PcaFill, LeavesFramesWhereItsOwnSigmaPutsTwoSigmaBeyondTheVolumesMarginThoughEveryNeighbourIsMeasured) {
+TEST(PcaFill, LeavesFramesWhereItsOwnSigmaPutsThreeSigmaBeyondTheVolumesMarginThoughEveryNeighbourIsMeasured) {
   // L1 wanders 120 mm about its place, faster than and unrelated to the trial's three components: no posture of
   // the neighbours says where it is, pca misses it on its training frames by about that much, and its σ says so.
   // Every other marker is measured in the gap, so the guard's rule 6 (σ) would not apply; pca leaves the frames
@@ -135,12 +135,49 @@ TEST(PcaFill, LeavesFramesWhereItsOwnSigmaPutsTwoSigmaBeyondTheVolumesMarginThou
   EXPECT_EQ(g.filled_samples, 0u);
   EXPECT_EQ(g.status, GapStatus::kNotFilled);
   EXPECT_NE(g.reason.find("pca: its own σ here"), std::string::npos) << g.reason;
-  EXPECT_NE(g.reason.find("puts 2σ beyond 10 % of the measured volume's diagonal"), std::string::npos) << g.reason;
+  EXPECT_NE(g.reason.find("puts 3σ beyond 10 % of the measured volume's diagonal"), std::string::npos) << g.reason;
   // Without the wander pca reconstructs the same gap, with a σ well inside the bound.
   Trial quiet = testing::LowRankTrial(400, 10, 3);
   testing::RemoveSamples(quiet, 0, 200, 259);
   const FillResult q = Fill(quiet, Pca());
   EXPECT_EQ(q.report.gaps[0].status, GapStatus::kFilled) << q.report.gaps[0].reason;
+}
+
+// The same marker wandering `amplitude` mm about its place, missing for 0.6 s with every other marker measured.
+Trial WanderingMarker(double amplitude) {
+  Trial t = testing::LowRankTrial(400, 10, 3);
+  for (std::size_t f = 0; f < t.frames; ++f) {
+    const double x = static_cast<double>(f);
+    const Eigen::Vector3d wander(std::sin(0.173 * x), std::cos(0.311 * x), std::sin(0.097 * x + 1.0));
+    for (int k = 0; k < 3; ++k) t.at(f, 0)[k] += amplitude * wander[k];
+  }
+  testing::RemoveSamples(t, 0, 200, 259);
+  return t;
+}
+
+TEST(PcaFill, LeavesFramesWhereThreeSigmaExceedTheVolumesMarginThoughTwoSigmaStayWithinIt) {
+  // pca's σ grows with how unlike its training rows a posture is, but less than its error does where it
+  // extrapolates; its refusal therefore asks 3σ, not 2σ, to stay within the margin. A wander of 25 mm gives a σ of
+  // about 31 mm against a margin of about 71 mm (10 % of the diagonal): 2σ within it, 3σ beyond.
+  const Trial wide = WanderingMarker(25.0);
+  const double margin_mm = 0.1 * testing::MeasuredDiagonalMm(wide);
+  const FillResult r = Fill(wide, Pca());
+  const GapReport& g = r.report.gaps[0];
+  EXPECT_EQ(g.filled_samples, 0u);
+  EXPECT_NE(g.reason.find("puts 3σ beyond 10 % of the measured volume's diagonal"), std::string::npos) << g.reason;
+  // A wander of 15 mm (σ about 18 mm, 3σ within the margin) is written. Its σ, which pca's miss on the training
+  // frames makes proportional to the wander, puts the wider wander's 2σ within the margin and 3σ beyond it.
+  const Trial narrow = WanderingMarker(15.0);
+  const FillResult q = Fill(narrow, Pca());
+  const GapReport& h = q.report.gaps[0];
+  EXPECT_GT(h.filled_samples, 50u) << h.reason;
+  for (double sigma : h.sigma_mm)
+    if (std::isfinite(sigma)) {
+      EXPECT_LE(3.0 * sigma, margin_mm);
+      const double wide_sigma = sigma * 25.0 / 15.0;
+      EXPECT_LE(2.0 * wide_sigma, margin_mm);
+      EXPECT_GT(3.0 * wide_sigma, margin_mm);
+    }
 }
 
 // Four markers moving independently and smoothly while the group travels 0.5 m/s along each axis; the first is

@@ -21,9 +21,9 @@
 //  6. σ per filled sample (MethodContext::sigma_mm): the reconstruction's RMS miss of the target on the training
 //     frames, scaled up where the gap frame's zeroed row lies farther off the N₀ subspace than theirs did, or
 //     farther along it than nearly all of theirs, whichever says more.
-//  7. A frame whose σ puts 2σ beyond the guard's rule 6 bound (10 % of the measured volume's diagonal) is left,
-//     however many partners are measured there: their distances do not pin down where pca put the marker, and
-//     the reconstruction itself says it may be that far off (docs/algorithm.md, "pca", step 7).
+//  7. A frame whose σ puts 3σ beyond the margin of the guard's rule 2 (10 % of the measured volume's diagonal) is
+//     left, however many partners are measured there: their distances do not pin down where pca put the marker,
+//     and the reconstruction itself says it may be that far off (docs/algorithm.md, "pca", step 7).
 // The authors' code multiplies the scores by T = Vᵀ V₀, the transpose of the change of basis V₀ᵀ V used here; the
 // two agree when the bases match up to sign, which the small missing-marker weight arranges.
 #include <algorithm>
@@ -46,6 +46,10 @@ constexpr double kWeightScaleMm = 200.0;    // σ of the distance weights (the a
 constexpr double kMissingMarkerWeight = 0.02;  // weight of the gapped marker's own columns (MMweight)
 constexpr double kDistalThreshold = 0.5;    // relative to the mean distance to all markers (DistalThreshold)
 constexpr std::size_t kMinTrainingFrames = 10;  // fewer complete frames give no usable covariance
+// Step 7 leaves a frame where this many σ exceed the measured volume's margin. Three, not the two of the guard's
+// rule 6: σ grows with how unlike the training rows the posture is, but less than pca's error does where it
+// extrapolates, so 2σ let through frames farther off than the margin (docs/algorithm.md, "pca", step 7).
+constexpr double kRefusalSigmas = 3.0;
 // Where V₀ spans every posture the neighbours can take (their offsets from their own centroid lose three degrees of
 // freedom, so a few components often span the rest), a row's distance from the N₀ subspace is rounding, of order
 // 1e-15 of the row's norm; where V₀ does not span them, the rows lie of order 1e-2 of it away (real recordings).
@@ -104,7 +108,7 @@ void FillPca(Trial& trial, MethodContext& ctx) {
     for (std::size_t m = 0; m < markers; ++m)
       if (!trial.present(f, m)) has_gaps[m] = true;
 
-  const double sigma_limit_mm = SigmaLimitMm(trial);
+  const double margin_mm = 2.0 * SigmaLimitMm(trial);  // 10 % of the measured volume's diagonal, rule 2's margin
   comparators::PendingFills fills;
   for (std::size_t j = 0; j < gapped.size(); ++j) {
     const std::size_t target = gapped[j];
@@ -272,8 +276,8 @@ void FillPca(Trial& trial, MethodContext& ctx) {
         const double off = residual_rms > 0.0 ? off_subspace(m0) / residual_rms : 1.0;
         const double along = score_reach > 0.0 ? score_distance(m0) / score_reach : 1.0;
         const double s = sigma_train_mm * std::max({1.0, off, along});
-        // 7. Where 2σ exceeds the guard's rule 6 bound the frame is left, whatever partners are measured there.
-        if (s > sigma_limit_mm) {
+        // 7. Where kRefusalSigmas σ exceed the margin the frame is left, whatever partners are measured there.
+        if (kRefusalSigmas * s > margin_mm) {
           unsure[f - g.first] = true;
           continue;
         }
@@ -282,7 +286,7 @@ void FillPca(Trial& trial, MethodContext& ctx) {
       }
       comparators::LeaveWithReason(ctx, gap_index, unsure,
                                    "pca: its own σ here (its miss on the training frames, scaled by how unlike "
-                                   "them the neighbours' posture is) puts 2σ beyond 10 % of the measured volume's "
+                                   "them the neighbours' posture is) puts 3σ beyond 10 % of the measured volume's "
                                    "diagonal");
       if (refused > 0)
         ctx.reasons[gap_index] = "pca: the neighbours' posture in these frames lies outside what the training "
