@@ -47,8 +47,8 @@ constexpr double kMissingMarkerWeight = 0.02;  // weight of the gapped marker's 
 constexpr double kDistalThreshold = 0.5;    // relative to the mean distance to all markers (DistalThreshold)
 constexpr std::size_t kMinTrainingFrames = 10;  // fewer complete frames give no usable covariance
 // Step 7 leaves a frame where this many σ exceed the measured volume's margin. Three, not the two of the guard's
-// rule 6: σ grows with how unlike the training rows the posture is, but less than pca's error does where it
-// extrapolates, so 2σ let through frames farther off than the margin (docs/algorithm.md, "pca", step 7).
+// rule 6: on the paper's knock-outs pca's samples whose 2σ lay within the margin and 3σ beyond it were 81–88 mm off
+// at the median, against 7 mm for the rest (docs/algorithm.md, "pca", step 7).
 constexpr double kRefusalSigmas = 3.0;
 // Where V₀ spans every posture the neighbours can take (their offsets from their own centroid lose three degrees of
 // freedom, so a few components often span the rest), a row's distance from the N₀ subspace is rounding, of order
