@@ -116,18 +116,25 @@ TEST(PcaFill, StaysBoundedWhenANeighbourHeldStillInTrainingAndMovesInTheGap) {
   EXPECT_LT(worst, 2.0 * reach) << "the reconstruction left the trial's extent";
 }
 
+// L1 of a low-rank trial wandering `amplitude` mm about its place, faster than and unrelated to the trial's three
+// components, and missing for 0.6 s with every other marker measured.
+Trial WanderingMarker(double amplitude) {
+  Trial t = testing::LowRankTrial(400, 10, 3);
+  for (std::size_t f = 0; f < t.frames; ++f) {
+    const double x = static_cast<double>(f);
+    const Eigen::Vector3d wander(std::sin(0.173 * x), std::cos(0.311 * x), std::sin(0.097 * x + 1.0));
+    for (int k = 0; k < 3; ++k) t.at(f, 0)[k] += amplitude * wander[k];
+  }
+  testing::RemoveSamples(t, 0, 200, 259);
+  return t;
+}
+
 TEST(PcaFill, LeavesFramesWhereItsOwnSigmaPutsThreeSigmaBeyondTheVolumesMarginThoughEveryNeighbourIsMeasured) {
   // L1 wanders 120 mm about its place, faster than and unrelated to the trial's three components: no posture of
   // the neighbours says where it is, pca misses it on its training frames by about that much, and its σ says so.
   // Every other marker is measured in the gap, so the guard's rule 6 (σ) would not apply; pca leaves the frames
   // itself, as it would leave a sample outside the volume.
-  Trial t = testing::LowRankTrial(400, 10, 3);
-  for (std::size_t f = 0; f < t.frames; ++f) {
-    const double x = static_cast<double>(f);
-    const Eigen::Vector3d wander(std::sin(0.173 * x), std::cos(0.311 * x), std::sin(0.097 * x + 1.0));
-    for (int k = 0; k < 3; ++k) t.at(f, 0)[k] += 120.0 * wander[k];
-  }
-  testing::RemoveSamples(t, 0, 200, 259);
+  const Trial t = WanderingMarker(120.0);
   const double limit_mm = 0.05 * testing::MeasuredDiagonalMm(t);
   ASSERT_LT(limit_mm, 60.0);  // the wander's RMS (about 120 mm) is beyond it
   const FillResult r = Fill(t, Pca());
@@ -143,22 +150,10 @@ TEST(PcaFill, LeavesFramesWhereItsOwnSigmaPutsThreeSigmaBeyondTheVolumesMarginTh
   EXPECT_EQ(q.report.gaps[0].status, GapStatus::kFilled) << q.report.gaps[0].reason;
 }
 
-// The same marker wandering `amplitude` mm about its place, missing for 0.6 s with every other marker measured.
-Trial WanderingMarker(double amplitude) {
-  Trial t = testing::LowRankTrial(400, 10, 3);
-  for (std::size_t f = 0; f < t.frames; ++f) {
-    const double x = static_cast<double>(f);
-    const Eigen::Vector3d wander(std::sin(0.173 * x), std::cos(0.311 * x), std::sin(0.097 * x + 1.0));
-    for (int k = 0; k < 3; ++k) t.at(f, 0)[k] += amplitude * wander[k];
-  }
-  testing::RemoveSamples(t, 0, 200, 259);
-  return t;
-}
-
 TEST(PcaFill, LeavesFramesWhereThreeSigmaExceedTheVolumesMarginThoughTwoSigmaStayWithinIt) {
-  // pca's σ grows with how unlike its training rows a posture is, but less than its error does where it
-  // extrapolates; its refusal therefore asks 3σ, not 2σ, to stay within the margin. A wander of 25 mm gives a σ of
-  // about 31 mm against a margin of about 71 mm (10 % of the diagonal): 2σ within it, 3σ beyond.
+  // pca's refusal asks 3σ, not 2σ, to stay within the margin: on the paper's knock-outs its samples in between
+  // were far off (docs/algorithm.md, "pca", step 7). A wander of 25 mm gives a σ of about 31 mm against a margin
+  // of about 71 mm (10 % of the diagonal): 2σ within it, 3σ beyond.
   const Trial wide = WanderingMarker(25.0);
   const double margin_mm = 0.1 * testing::MeasuredDiagonalMm(wide);
   const FillResult r = Fill(wide, Pca());
