@@ -144,9 +144,7 @@ TEST(PcaFill, LeavesFramesWhereItsOwnSigmaPutsThreeSigmaBeyondTheVolumesMarginTh
   EXPECT_NE(g.reason.find("pca: its own σ here"), std::string::npos) << g.reason;
   EXPECT_NE(g.reason.find("puts 3σ beyond 10 % of the measured volume's diagonal"), std::string::npos) << g.reason;
   // Without the wander pca reconstructs the same gap, with a σ well inside the bound.
-  Trial quiet = testing::LowRankTrial(400, 10, 3);
-  testing::RemoveSamples(quiet, 0, 200, 259);
-  const FillResult q = Fill(quiet, Pca());
+  const FillResult q = Fill(WanderingMarker(0.0), Pca());
   EXPECT_EQ(q.report.gaps[0].status, GapStatus::kFilled) << q.report.gaps[0].reason;
 }
 
