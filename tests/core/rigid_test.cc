@@ -1,4 +1,5 @@
 // rigid: Kabsch fit of the steadiest donors from the nearest complete frame on each side (Nexus Rigid Body Fill).
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -176,6 +177,31 @@ TEST(RigidFill, ItsErrorGrowsWhereTheDonorsTurnFartherThanOnAnyFrameChecked) {
   EXPECT_EQ(filled, 80u);  // unguarded, rigid fills every frame
   EXPECT_GE(within, filled - filled / 20) << "of " << filled << " samples within 2σ of the truth";
   EXPECT_GT(worst, 50.0);  // the fill is far off, and σ says so
+}
+
+TEST(RigidFill, ItsErrorStaysNearTheLargestMissAtAShorterLag) {
+  // While measured, M1 swings 150 mm out of its place among its donors and back, 5-35 frames before the gap's
+  // anchor (frame 199); while missing, 200-299, it swings out 120 mm and stays there. The lags checked from 71
+  // frames on see M1 back in its place, so the model looks exact there: said of the gap's later frames, that
+  // would claim a fraction of a millimetre where the fill is 120 mm off. That the marker came back by some lag
+  // where it was measured says nothing of the gap's frames at that lag, so σ stays at least 1/√3 of the largest
+  // miss checked at a shorter lag (the RMS of a miss anywhere between none and that one).
+  Trial t = testing::RigidClusterTrial(300, 5);
+  const Eigen::Vector3d along = Eigen::Vector3d(0.3, 1.0, -0.4).normalized();
+  for (std::size_t f = 0; f < t.frames; ++f) {
+    const double lag = std::abs(static_cast<double>(f) - 199.0), u = std::clamp((lag - 5.0) / 30.0, 0.0, 1.0);
+    const double out_and_back = std::sin(M_PI * u), out = std::sin(M_PI * u / 2.0);
+    const double swing = f < 199 ? 150.0 * out_and_back * out_and_back : 120.0 * out * out;
+    for (int k = 0; k < 3; ++k) t.at(f, 0)[k] += swing * along[k];
+  }
+  const Trial truth = t;
+  testing::RemoveSamples(t, 0, 200, 299);
+  const std::vector<double> sigma = testing::RunMethodAlone(Rigid(), t)[0];  // rigid's own account, unguarded
+  ASSERT_EQ(sigma.size(), 100u);
+  std::size_t within = 0;
+  for (std::size_t f = 200; f <= 299; ++f) within += testing::MaxErrorMm(truth, t, 0, f, f) <= 2.0 * sigma[f - 200];
+  EXPECT_GE(within, 95u) << "of 100 samples within 2σ of the truth";
+  EXPECT_GT(testing::MaxErrorMm(truth, t, 0, 270, 299), 110.0);  // the fill is far off, and σ says so
 }
 
 }  // namespace

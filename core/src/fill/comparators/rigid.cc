@@ -18,7 +18,10 @@
 //  - σ_lag, how far the model drifts over time: the target carried from the anchor x by the donors' motion to the
 //    frames at lag 1, 2, … on the side of x away from the gap, where the target is measured, misses it by some
 //    error; σ_lag(f) is the root mean square of those errors over the lags in [L/2, L], L = |f − x|. Beyond the
-//    last lag checked it grows in proportion to L (a limb turning about its donors drifts with time). Where the
+//    last lag checked it grows in proportion to L (a limb turning about its donors drifts with time). A marker
+//    that swung away from its donors and back while measured may swing away and stay there in the gap: that it
+//    was back by some lag says nothing of the gap's frames at that lag. So σ_lag(L) is at least 1/√3 of the
+//    largest σ_lag at a lag up to L, the RMS of a miss equally likely anywhere between none and that one. Where the
 //    donors' turn since the anchor swings the target about them farther at f than on any frame checked (by
 //    S(f) = |(R(f) − I)·(p(x) − c(x))|, c the donors' centroid, against at most S_max), the model was never
 //    checked that far, and σ_lag grows by S(f) / S_max (S_max at least ε): a measured side where the body kept
@@ -40,6 +43,9 @@ namespace gapfill {
 namespace {
 
 constexpr double kMinDonorSpreadMm = 1.0;  // donors closer than this to a common line leave a rotation undetermined
+// σ_lag's floor, as a share of the largest σ_lag at a shorter lag: the RMS of a miss equally likely anywhere between
+// none and that one, 1/√3 (the header's σ_lag).
+constexpr double kReturnedShare = 0.57735026918962576;
 
 // The nearest frame in the direction `step` (−1 or +1) from `start` (exclusive) where `target` and every donor are
 // present, or nullopt.
@@ -129,6 +135,13 @@ class Carrier {
       } else if (last) {
         out.sigma_mm[lag] = out.sigma_mm[last] * static_cast<double>(lag) / static_cast<double>(last);
       }
+    }
+    // At least 1/√3 of the largest σ_lag at any shorter lag (the header's reason).
+    double most = 0.0;
+    for (std::size_t lag = 1; lag <= max_lag; ++lag) {
+      if (!std::isfinite(out.sigma_mm[lag])) continue;  // no lag checked yet
+      most = std::max(most, out.sigma_mm[lag]);
+      out.sigma_mm[lag] = std::max(out.sigma_mm[lag], most * kReturnedShare);
     }
     return out;
   }
