@@ -181,11 +181,11 @@ TEST(RigidFill, ItsErrorGrowsWhereTheDonorsTurnFartherThanOnAnyFrameChecked) {
 
 TEST(RigidFill, ItsErrorStaysNearTheLargestMissAtAShorterLag) {
   // While measured, M1 swings 150 mm out of its place among its donors and back, 5-35 frames before the gap's
-  // anchor (frame 199); while missing, 200-299, it swings out 120 mm and stays there. The lags checked from 71
-  // frames on see M1 back in its place, so the model looks exact there: said of the gap's later frames, that
-  // would claim a fraction of a millimetre where the fill is 120 mm off. That the marker came back by some lag
-  // where it was measured says nothing of the gap's frames at that lag, so σ stays at least 1/√3 of the largest
-  // miss checked at a shorter lag (the RMS of a miss anywhere between none and that one).
+  // anchor (frame 199); while missing, 200-299, it swings out 120 mm and stays there. From a lag of 71 frames on,
+  // the lags σ_lag averages over ([L/2, L]) see M1 back in its place, so the model looks exact there: said of the
+  // gap's later frames, that would claim a fraction of a millimetre where the fill is 120 mm off. That the marker
+  // came back by some lag where it was measured says nothing of the gap's frames at that lag, so σ_lag stays at
+  // least 1/√3 of its largest value at a shorter lag (the RMS of a miss anywhere between none and that one).
   Trial t = testing::RigidClusterTrial(300, 5);
   const Eigen::Vector3d along = Eigen::Vector3d(0.3, 1.0, -0.4).normalized();
   for (std::size_t f = 0; f < t.frames; ++f) {
