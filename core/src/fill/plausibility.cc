@@ -265,6 +265,8 @@ double SigmaLimitMm(const Trial& input) {
   return std::isfinite(lo[0]) ? SigmaLimit(lo, hi, input) : std::numeric_limits<double>::infinity();
 }
 
+double VolumeMarginMm(const Trial& input) { return SigmaLimitMm(input) * (kVolumeMargin / kSigmaShare); }
+
 std::size_t FramesIn(double seconds, double rate) {
   return static_cast<std::size_t>(std::floor(seconds * rate + 1e-9));
 }

@@ -70,6 +70,10 @@ std::size_t FramesToOwnSamples(const Gap& g, std::size_t f, std::size_t frames);
 // diagonal); infinite when nothing is measured.
 double SigmaLimitMm(const Trial& input);
 
+// Rule 2's margin (mm): 10 % of the diagonal of the trial's measured volume, twice rule 6's bound; infinite when
+// nothing is measured.
+double VolumeMarginMm(const Trial& input);
+
 // The missing samples of `input` that these rules let no method write, whatever it estimates: 1 for each sample
 // (frames × markers) in a whole-body drop-out at the trial's start or end or longer than dropout_interpolation_s,
 // and, outside the brief drop-outs (which the interpolation may fill from the samples kept around them), for each

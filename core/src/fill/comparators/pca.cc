@@ -108,7 +108,7 @@ void FillPca(Trial& trial, MethodContext& ctx) {
     for (std::size_t m = 0; m < markers; ++m)
       if (!trial.present(f, m)) has_gaps[m] = true;
 
-  const double margin_mm = 2.0 * SigmaLimitMm(trial);  // 10 % of the measured volume's diagonal, rule 2's margin
+  const double margin_mm = VolumeMarginMm(trial);
   comparators::PendingFills fills;
   for (std::size_t j = 0; j < gapped.size(); ++j) {
     const std::size_t target = gapped[j];
