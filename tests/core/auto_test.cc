@@ -6,8 +6,10 @@
 
 #include <Eigen/Dense>
 
+#include "body_trial.h"
 #include "comparator_checks.h"
 #include "gapfill/fill.h"
+#include "same_fill.h"
 #include "synthetic.h"
 #include "gtest/gtest.h"
 
@@ -346,6 +348,59 @@ TEST(AutoFill, IsDeterministicForASeed) {
     EXPECT_EQ(a.report.gaps[i].method, b.report.gaps[i].method);
     EXPECT_EQ(a.report.gaps[i].estimated_error_mm, b.report.gaps[i].estimated_error_mm);
   }
+}
+
+// Bit for bit what the fill gives with its jobs run in order, whatever order they run in: the slots are merged in
+// index order (fill.h, JobRunner). The runner here starts them last first and checks each runs once. On this trial
+// the order matters: merging the test fills last first changes the expected errors' bits.
+TEST(AutoFill, GivesTheSameBitsWhateverOrderItsJobsRunIn) {
+  Trial t = testing::BodyTrial(480);
+  for (std::size_t m = 0; m < 4; ++m) testing::RemoveSamples(t, 3 + 5 * m, 100 + 37 * m, 160 + 45 * m);
+  testing::RemoveSamples(t, 12, 0, 59);
+  FillOptions o;
+  o.method = "auto";  // the default candidates, gomes2021_rigid among them
+  std::vector<int> runs;
+  const JobRunner last_first = [&](const std::vector<double>& weights, const Job& job, const ProgressFn& progress) {
+    runs.assign(weights.size(), 0);
+    for (std::size_t k = weights.size(); k-- > 0;) {
+      ++runs[k];
+      job(k, [&](double, std::string_view stage) { return progress(0.5, stage); });
+    }
+    return true;
+  };
+  const FillResult in_order = Fill(t, o);
+  const FillResult reversed = Fill(t, o, {}, nullptr, last_first);
+  ASSERT_GT(runs.size(), 3u);  // the candidates' fills of the input and of the test trials
+  EXPECT_TRUE(std::all_of(runs.begin(), runs.end(), [](int n) { return n == 1; }));
+  testing::ExpectSameFill(reversed, in_order);
+  ASSERT_EQ(reversed.report.gaps.size(), in_order.report.gaps.size());
+  for (std::size_t i = 0; i < in_order.report.gaps.size(); ++i) {
+    const GapReport &a = in_order.report.gaps[i], &b = reversed.report.gaps[i];
+    EXPECT_EQ(std::memcmp(&a.estimated_error_mm, &b.estimated_error_mm, sizeof(double)), 0) << "gap " << i;
+    ASSERT_EQ(a.sigma_mm.size(), b.sigma_mm.size()) << "gap " << i;
+    EXPECT_EQ(std::memcmp(a.sigma_mm.data(), b.sigma_mm.data(), a.sigma_mm.size() * sizeof(double)), 0)
+        << "gap " << i;
+  }
+}
+
+TEST(RunJobsInOrder, RunsEachJobOnceInOrderWithRisingProgressAndStopsWhenCancelled) {
+  std::vector<std::size_t> ran;
+  std::vector<double> seen;
+  const std::vector<double> weights = {1.0, 3.0, 0.0, 4.0};
+  auto job = [&](std::size_t k, const ProgressFn& progress) {
+    ran.push_back(k);
+    progress(0.5, "half");
+    progress(1.0, "done");
+  };
+  EXPECT_TRUE(RunJobsInOrder(weights, job, [&](double f, std::string_view) {
+    seen.push_back(f);
+    return true;
+  }));
+  EXPECT_EQ(ran, (std::vector<std::size_t>{0, 1, 2, 3}));
+  EXPECT_EQ(seen, (std::vector<double>{0.0625, 0.125, 0.3125, 0.5, 0.5, 0.5, 0.75, 1.0}));
+  ran.clear();
+  EXPECT_FALSE(RunJobsInOrder(weights, job, [&](double f, std::string_view) { return f < 0.3; }));
+  EXPECT_EQ(ran, (std::vector<std::size_t>{0, 1}));  // job 1 saw the stop; no later job started
 }
 
 }  // namespace

@@ -1,8 +1,12 @@
 // ParallelFill (tools/parallel): gomes2021's split run as jobs on threads gives Fill()'s result bit for bit, on a
-// generated trial with any number of threads and on a real recording; other methods, cancellation and invalid
-// options behave as Fill(). SplitJobs covers each part of each needed pass exactly once, heaviest job first.
+// generated trial with any number of threads and on a real recording; auto's candidate fills run as jobs on the
+// threads and give Fill()'s result too; other methods, cancellation and invalid options behave as Fill(). SplitJobs
+// covers each part of each needed pass exactly once, heaviest job first; RunJobsOnThreads runs every job once,
+// heaviest first, serialises progress and stops on it.
 #include <algorithm>
+#include <atomic>
 #include <cstring>
+#include <mutex>
 #include <set>
 #include <string>
 
@@ -56,6 +60,99 @@ TEST(ParallelFill, OtherMethodsAreFillItself) {
   FillOptions o;
   o.method = "spline";
   ExpectSameFill(ParallelFill(t, o, 2), Fill(t, o));
+}
+
+// auto's candidate fills run as jobs on the threads; the merged result is Fill()'s.
+TEST(ParallelFill, AutoEqualsFillBitForBit) {
+  const Trial t = GappedBody();
+  FillOptions o;
+  o.method = "auto";
+  const FillResult whole = Fill(t, o);
+  for (unsigned threads : {2u, 3u}) {
+    SCOPED_TRACE("threads " + std::to_string(threads));
+    const FillResult r = ParallelFill(t, o, threads);
+    ExpectSameFill(r, whole);
+    for (std::size_t i = 0; i < whole.report.gaps.size(); ++i) {
+      const GapReport &a = whole.report.gaps[i], &b = r.report.gaps[i];
+      EXPECT_EQ(std::memcmp(&a.estimated_error_mm, &b.estimated_error_mm, sizeof(double)), 0) << "gap " << i;
+      ASSERT_EQ(a.sigma_mm.size(), b.sigma_mm.size()) << "gap " << i;
+      EXPECT_EQ(std::memcmp(a.sigma_mm.data(), b.sigma_mm.data(), a.sigma_mm.size() * sizeof(double)), 0)
+          << "gap " << i;
+    }
+  }
+}
+
+TEST(ParallelFill, AutoEqualsFillBitForBitOnARecordingWithNaturalGaps) {
+  GAPFILL_REQUIRE_SHARED_FILE(path, "formats/c3dorg_s26_qualisys_Capture0002.c3d");
+  const Trial t = ReadTrial(testing::ReadFileBytes(path));
+  FillOptions o;
+  o.method = "auto";
+  ExpectSameFill(ParallelFill(t, o, 2), Fill(t, o));
+}
+
+TEST(ParallelFill, CancellingAutoReturnsTheInputUnchanged) {
+  const Trial t = GappedBody();
+  FillOptions o;
+  o.method = "auto";
+  const FillResult r = ParallelFill(t, o, 2, [](double, std::string_view) { return false; });
+  EXPECT_TRUE(r.report.cancelled);
+  EXPECT_EQ(std::memcmp(r.trial.xyz.data(), t.xyz.data(), t.xyz.size() * sizeof(double)), 0);
+  EXPECT_TRUE(r.trial.state == t.state);
+}
+
+TEST(RunJobsOnThreads, RunsEachJobOnceHeaviestFirstAndRethrowsAJobsException) {
+  const std::vector<double> weights = {1.0, 5.0, 2.0, 5.0, 0.0, 3.0};
+  std::vector<std::atomic<int>> runs(weights.size());
+  std::mutex lock;
+  std::vector<std::size_t> started;
+  EXPECT_TRUE(RunJobsOnThreads(3, weights, [&](std::size_t k, const ProgressFn& progress) {
+    {
+      std::lock_guard<std::mutex> guard(lock);
+      started.push_back(k);
+    }
+    ++runs[k];
+    progress(1.0, "done");
+  }, {}));
+  for (std::size_t k = 0; k < weights.size(); ++k) EXPECT_EQ(runs[k].load(), 1) << "job " << k;
+  EXPECT_EQ(started.size(), weights.size());
+  // Heaviest first (ties: the lower index); on one thread exactly in that order.
+  started.clear();
+  RunJobsOnThreads(1, weights, [&](std::size_t k, const ProgressFn&) { started.push_back(k); }, {});
+  EXPECT_EQ(started, (std::vector<std::size_t>{1, 3, 5, 2, 0, 4}));
+  try {
+    RunJobsOnThreads(2, weights, [](std::size_t k, const ProgressFn&) {
+      if (k == 2) throw Error(ErrorKind::kInvalidOptions, "job 2 failed");
+    }, {});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "job 2 failed");
+  }
+}
+
+TEST(RunJobsOnThreads, ProgressIsSerialisedRisesToTheEndAndItsFalseStopsTheJobs) {
+  const std::vector<double> weights(40, 1.0);
+  std::atomic<int> inside{0}, ran{0};
+  bool overlapped = false, rising = true;
+  double last = -1.0;
+  auto job = [&](std::size_t, const ProgressFn& progress) {
+    ++ran;
+    for (int i = 1; i <= 4; ++i)
+      if (!progress(0.25 * i, "step")) return;
+  };
+  EXPECT_TRUE(RunJobsOnThreads(4, weights, job, [&](double f, std::string_view) {
+    overlapped = overlapped || ++inside > 1;
+    rising = rising && f >= last - 1e-12;
+    last = f;
+    --inside;
+    return true;
+  }));
+  EXPECT_FALSE(overlapped);
+  EXPECT_TRUE(rising);
+  EXPECT_DOUBLE_EQ(last, 1.0);
+  EXPECT_EQ(ran.load(), 40);
+  ran = 0;
+  EXPECT_FALSE(RunJobsOnThreads(4, weights, job, [&](double f, std::string_view) { return f < 0.1; }));
+  EXPECT_LT(ran.load(), 40);  // the jobs not yet started when it said stop never start
 }
 
 TEST(ParallelFill, CancellingReturnsTheInputUnchanged) {

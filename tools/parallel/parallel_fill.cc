@@ -47,41 +47,35 @@ unsigned ThreadCount(unsigned threads) {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
-FillResult ParallelFill(const Trial& trial, const FillOptions& options, unsigned threads,
-                        const ProgressFn& progress, const Trial* calibration) {
+bool RunJobsOnThreads(unsigned threads, const std::vector<double>& weights, const Job& job,
+                      const ProgressFn& progress) {
   threads = ThreadCount(threads);
-  if (threads < 2 || options.method != "gomes2021") return Fill(trial, options, progress, calibration);
-  const auto start = std::chrono::steady_clock::now();
-  // SplitFill validates as Fill() does; an invalid request throws here with Fill()'s message.
-  const SplitFill split(trial, options, calibration);
-  const std::vector<SplitJob> jobs = SplitJobs(split, 4 * static_cast<std::size_t>(threads));
-  if (jobs.size() < 2) return Fill(trial, options, progress, calibration);
-
-  std::size_t total = 0;
-  for (const SplitJob& j : jobs) total += j.weight;
-  std::vector<PassEstimates> passes(jobs.size());
-  std::vector<double> fraction(jobs.size(), 0.0);  // of each job, for the combined progress (under `lock`)
+  const std::size_t n = weights.size();
+  std::vector<std::size_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return weights[a] > weights[b]; });
+  double total = 0.0, done = 0.0;  // done: Σ weight · fraction over the jobs (under `lock`)
+  for (double w : weights) total += w;
+  std::vector<double> fraction(n, 0.0);  // of each job (under `lock`)
   std::mutex lock;
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
   std::exception_ptr failure;
-  // The passes are 95 % of the work, the fusion the rest (as in split_fill.js).
-  auto report = [&](std::size_t job, double f, std::string_view stage) {
+  auto report = [&](std::size_t k, double f, std::string_view stage) {
     if (stop) return false;
     if (!progress) return true;
     std::lock_guard<std::mutex> guard(lock);
-    fraction[job] = f;
-    double done = 0.0;
-    for (std::size_t k = 0; k < jobs.size(); ++k) done += fraction[k] * static_cast<double>(jobs[k].weight);
-    if (!progress(0.95 * done / static_cast<double>(total), stage)) stop = true;
+    f = std::clamp(f, 0.0, 1.0);
+    done += (f - fraction[k]) * weights[k];
+    fraction[k] = f;
+    if (!progress(total > 0.0 ? done / total : 0.0, stage)) stop = true;
     return !stop;
   };
   auto work = [&] {
-    for (std::size_t k; !stop && (k = next++) < jobs.size();) {
+    for (std::size_t i; !stop && (i = next++) < n;) {
+      const std::size_t k = order[i];
       try {
-        passes[k] = split.Run(jobs[k].direction, jobs[k].parts,
-                              [&, k](double f, std::string_view stage) { return report(k, f, stage); });
-        if (passes[k].cancelled) stop = true;
+        job(k, [&, k](double f, std::string_view stage) { return report(k, f, stage); });
       } catch (...) {
         std::lock_guard<std::mutex> guard(lock);
         if (!failure) failure = std::current_exception();
@@ -90,12 +84,43 @@ FillResult ParallelFill(const Trial& trial, const FillOptions& options, unsigned
     }
   };
   std::vector<std::thread> pool;
-  const std::size_t spawned = std::min<std::size_t>(threads, jobs.size()) - 1;
+  const std::size_t spawned = std::min<std::size_t>(threads, std::max<std::size_t>(n, 1)) - 1;
   for (std::size_t t = 0; t < spawned; ++t) pool.emplace_back(work);
   work();
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
-  if (stop) return Fill(trial, options, [](double, std::string_view) { return false; }, calibration);
+  return !stop;
+}
+
+JobRunner ThreadedJobRunner(unsigned threads) {
+  return [threads](const std::vector<double>& weights, const Job& job, const ProgressFn& progress) {
+    return RunJobsOnThreads(threads, weights, job, progress);
+  };
+}
+
+FillResult ParallelFill(const Trial& trial, const FillOptions& options, unsigned threads,
+                        const ProgressFn& progress, const Trial* calibration) {
+  threads = ThreadCount(threads);
+  if (threads < 2) return Fill(trial, options, progress, calibration);
+  if (options.method != "gomes2021") return Fill(trial, options, progress, calibration, ThreadedJobRunner(threads));
+  const auto start = std::chrono::steady_clock::now();
+  // SplitFill validates as Fill() does; an invalid request throws here with Fill()'s message.
+  const SplitFill split(trial, options, calibration);
+  const std::vector<SplitJob> jobs = SplitJobs(split, 4 * static_cast<std::size_t>(threads));
+  if (jobs.size() < 2) return Fill(trial, options, progress, calibration);
+
+  std::vector<double> weights;
+  for (const SplitJob& j : jobs) weights.push_back(static_cast<double>(j.weight));
+  std::vector<PassEstimates> passes(jobs.size());
+  // The passes are 95 % of the work, the fusion the rest (as in split_fill.js).
+  const bool done = RunJobsOnThreads(
+      threads, weights,
+      [&](std::size_t k, const ProgressFn& job_progress) {
+        passes[k] = split.Run(jobs[k].direction, jobs[k].parts, job_progress);
+      },
+      progress ? ProgressFn([&](double f, std::string_view stage) { return progress(0.95 * f, stage); })
+               : ProgressFn());
+  if (!done) return Fill(trial, options, [](double, std::string_view) { return false; }, calibration);
 
   std::vector<const PassEstimates*> given;
   for (const PassEstimates& p : passes) given.push_back(&p);

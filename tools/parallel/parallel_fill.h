@@ -1,5 +1,6 @@
 // Fill() on several threads of this machine: gomes2021's split (split_fill.h: the two passes and the parts of
-// each) run as jobs on std::thread and fused, bit for bit what Fill() returns. Native only: the WASM build has no
+// each) run as jobs on std::thread and fused, and auto's candidate fills run as jobs (fill.h, JobRunner), bit for
+// bit what Fill() returns. Native only: the WASM build has no
 // threads (the page runs the same split in workers, wasm/split_fill.js), so this lives in tools/, not in core.
 #pragma once
 
@@ -29,10 +30,18 @@ std::vector<SplitJob> SplitJobs(const SplitFill& split, std::size_t per_pass);
 // The number of threads `threads` stands for: itself, or when 0 the machine's cores (at least 1).
 unsigned ThreadCount(unsigned threads);
 
+// A JobRunner (gapfill/fill.h) on up to `threads` threads (0: the cores), the calling thread one of them: each
+// thread takes the heaviest job not yet started (ties: the lower index) as it finishes its last. Progress is
+// forwarded under a lock; once it returns false or a job throws, no further job starts.
+bool RunJobsOnThreads(unsigned threads, const std::vector<double>& weights, const Job& job,
+                      const ProgressFn& progress);
+JobRunner ThreadedJobRunner(unsigned threads);
+
 // What Fill(trial, options, progress, calibration) returns, computed on up to `threads` threads (0: the cores).
-// Methods other than gomes2021, one thread, or a trial with fewer than two jobs: Fill() itself, on this thread.
-// Otherwise the jobs of SplitJobs(split, 4 · threads) are taken by the threads in order as each finishes its
-// last, then fused (FuseFillPasses). Progress is called on the calling thread's behalf from whichever thread
+// One thread: Fill() itself, on this thread. Methods other than gomes2021: Fill() with ThreadedJobRunner(threads),
+// which runs the method's independent pieces at once (auto's candidate fills; the other methods have none).
+// gomes2021 with fewer than two jobs: Fill() itself. Otherwise the jobs of SplitJobs(split, 4 · threads) go to
+// RunJobsOnThreads, then are fused (FuseFillPasses). Progress is called on the calling thread's behalf from whichever thread
 // advanced (serialised, never two at once); returning false stops every thread after its current frame and
 // gives Fill()'s cancelled result (the input unchanged). report.seconds is the wall time of the whole call.
 // Throws what Fill() throws.

@@ -140,6 +140,21 @@ class Progress {
   Progress* parent_ = nullptr;
 };
 
+// Independent pieces of one fill (auto's candidate fills), for a caller that can run them at once. A JobRunner
+// calls job(k, progress) exactly once for every k in [0, weights.size()), in any order and on any threads, and
+// returns when every job it started has returned; weights[k] is job k's share of the work (for the progress and,
+// on threads, for starting the heaviest first). A job writes only what is its own (slot k) and reports through its
+// `progress` (fraction of that job, stage; false: stop and return); the runner forwards to `progress` (fraction
+// of all the jobs) from one thread at a time, so a method may let it update its own Progress. The runner returns
+// false when any progress returned false (the fill is cancelled), and rethrows a job's exception once the jobs it
+// started have returned. Whatever the runner, the fill gives the same bits: a method merges the jobs' slots in
+// index order.
+using Job = std::function<void(std::size_t k, const ProgressFn& progress)>;
+using JobRunner =
+    std::function<bool(const std::vector<double>& weights, const Job& job, const ProgressFn& progress)>;
+// The runner Fill() uses when given none: the jobs in index order, on the calling thread.
+bool RunJobsInOrder(const std::vector<double>& weights, const Job& job, const ProgressFn& progress);
+
 // What a registered method receives. It writes coordinates into `trial` for the missing samples it fills and sets
 // their state to kFilled; it must not touch measured samples (Fill() checks). For a gap it leaves (partly)
 // missing it may say why in `reasons` (index = index into `gaps`), and for stretches of it in `stretches`
@@ -157,6 +172,7 @@ struct MethodContext {
   std::vector<std::vector<double>>& sigma_mm;
   std::vector<std::string>& notes;
   Progress& progress;
+  JobRunner jobs = RunJobsInOrder;  // how the method's independent pieces may run (see JobRunner)
 };
 using FillMethod = std::function<void(Trial& trial, MethodContext& context)>;
 
@@ -179,8 +195,9 @@ const MethodInfo* FindMethod(std::string_view name);
 // measured only by a brief interpolation; no sample outside the measured volume by more than 10 % of its
 // diagonal, away from the marker's steadiest partners beyond their observed distances, or faster than the
 // marker ever moved times plausibility_speed_factor), the report has one entry per input gap that says which
-// frames were left and why, and the same input gives the same output bits.
+// frames were left and why, and the same input gives the same output bits. `jobs` runs the method's independent
+// pieces (empty: RunJobsInOrder); the result does not depend on it.
 FillResult Fill(const Trial& trial, const FillOptions& options, const ProgressFn& progress = {},
-                const Trial* calibration = nullptr);
+                const Trial* calibration = nullptr, const JobRunner& jobs = {});
 
 }  // namespace gapfill

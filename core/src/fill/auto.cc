@@ -425,59 +425,135 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
     }
   }
 
-  // 3. Every candidate fills every test trial; squared errors are summed per
-  // gap and candidate.
-  std::vector<std::vector<double>> squared(ng, std::vector<double>(nc, 0.0));
-  std::vector<std::vector<std::size_t>> samples(ng, std::vector<std::size_t>(nc, 0));
-  std::vector<std::vector<bool>> failed(ng, std::vector<bool>(nc, false));
+  // 3. Every candidate fills every test trial (squared errors are summed per gap and candidate), and, for step 4,
+  //    every gap of the input once. These fills are independent jobs (ctx.jobs may run them at once); each keeps
+  //    what it found in its own slot, and the slots are merged in the order of the jobs' indices, so that the sums,
+  //    and so the ranking, are the same bits however the jobs ran. A test job makes its own knocked-out copy and
+  //    drops it when done, so that run in order the jobs hold no more trials at once than one fill after another.
+  struct TestPlan {
+    std::size_t lo, hi;               // the test trial: frames [lo, hi] of the input
+    std::vector<Gap> copied;          // the gaps of its copies, in its frames
+    std::vector<std::size_t> of_gap;  // the input's gap each copy is of
+  };
+  std::vector<TestPlan> plans(tests.size());
   for (std::size_t t = 0; t < tests.size(); ++t) {
-    const double begin = 0.9 * static_cast<double>(t) / static_cast<double>(tests.size());
-    const double end = 0.9 * static_cast<double>(t + 1) / static_cast<double>(tests.size());
-    if (!ctx.progress.Update(begin, "auto: testing candidates")) return;
-    const std::size_t lo = tests[t].copies.front().lo, hi = tests[t].copies.front().hi;
-    const Trial truth = Crop(trial, lo, hi);
-    Trial knocked_out = truth;
-    std::vector<Gap> copied;
-    std::vector<std::size_t> of_gap;
+    TestPlan& plan = plans[t];
+    plan.lo = tests[t].copies.front().lo;
+    plan.hi = tests[t].copies.front().hi;
     for (const Copy& copy : tests[t].copies)
       for (std::size_t i : clusters[copy.cluster].gaps) {
         const Gap& g = ctx.gaps[i];
-        const Gap moved{g.marker, static_cast<std::size_t>(static_cast<std::ptrdiff_t>(g.first) + copy.shift) - lo,
-                        static_cast<std::size_t>(static_cast<std::ptrdiff_t>(g.last) + copy.shift) - lo};
-        for (std::size_t f = moved.first; f <= moved.last; ++f) {
-          double* p = knocked_out.at(f, g.marker);
-          p[0] = p[1] = p[2] = 0.0;
-          knocked_out.state[knocked_out.sample(f, g.marker)] = SampleState::kMissing;
-        }
-        copied.push_back(moved);
-        of_gap.push_back(i);
+        plan.copied.push_back(
+            {g.marker, static_cast<std::size_t>(static_cast<std::ptrdiff_t>(g.first) + copy.shift) - plan.lo,
+             static_cast<std::size_t>(static_cast<std::ptrdiff_t>(g.last) + copy.shift) - plan.lo});
+        plan.of_gap.push_back(i);
       }
-    const bool touches_edge = tests[t].cropped;
+  }
+  // What candidate c's fill of a test trial found, per copy: whether it filled the copy whole, and if so the squared
+  // distance to the truth of each of its samples (trial units²).
+  struct TestFound {
+    std::vector<std::uint8_t> whole;
+    std::vector<std::vector<double>> squared;
+  };
+  auto runs_on = [&](std::size_t t, std::size_t c) { return !tests[t].cropped || candidates[c].method->fills_edges; };
+  const Trial input = Crop(trial, 0, trial.frames - 1);  // without the source file, which methods never read
+  std::vector<std::size_t> fill_gaps;
+  std::vector<Gap> mine;
+  std::size_t mine_samples = 0;
+  for (std::size_t i = 0; i < ng; ++i)
+    if (!skip[i]) {
+      fill_gaps.push_back(i);
+      mine.push_back(ctx.gaps[i]);
+      mine_samples += ctx.gaps[i].length();
+    }
+  std::vector<Trial> filled(nc);
+  std::vector<std::vector<std::string>> reasons(nc);
+  std::vector<std::vector<std::vector<double>>> sigmas(nc);  // each candidate's σ per gap of `mine`
+  // The jobs: the test fills, test by test, then each candidate's fill of the input (the heaviest).
+  struct JobOf {
+    std::size_t test, candidate;  // test == tests.size(): the fill of the input
+  };
+  std::vector<JobOf> jobs;
+  std::vector<double> weights;  // the missing samples a job fills
+  for (std::size_t t = 0; t < tests.size(); ++t)
+    for (std::size_t c = 0; c < nc; ++c)
+      if (runs_on(t, c)) {
+        jobs.push_back({t, c});
+        std::size_t n = 0;
+        for (const Gap& g : plans[t].copied) n += g.length();
+        weights.push_back(static_cast<double>(n));
+      }
+  for (std::size_t c = 0; c < nc && !mine.empty(); ++c) {
+    jobs.push_back({tests.size(), c});
+    weights.push_back(static_cast<double>(mine_samples));
+  }
+  std::vector<TestFound> found(jobs.size());
+  const bool done = ctx.jobs(
+      weights,
+      [&](std::size_t k, const ProgressFn& job_progress) {
+        const auto [t, c] = jobs[k];
+        const bool testing = t < tests.size();
+        Progress progress([&](double f, std::string_view) {
+          return job_progress(f, testing ? "auto: testing candidates" : "auto: filling");
+        });
+        if (!testing) {
+          filled[c] = input;
+          if (!RunCandidate(candidates[c], filled[c], mine, ctx.calibration, progress, &reasons[c], &sigmas[c]))
+            return;
+          // What it wrote passes Fill()'s guard on its own (step 4 says why).
+          std::vector<LeftCode> codes(input.state.size(), LeftCode::kNone);
+          KeepPlausible(input, candidates[c].options, mine, sigmas[c], filled[c], codes,
+                        /*sigma_where_partners_loose=*/false);
+          return;
+        }
+        const TestPlan& plan = plans[t];
+        Trial test = Crop(trial, plan.lo, plan.hi);  // the truth, until its copies are knocked out
+        for (const Gap& g : plan.copied)
+          for (std::size_t f = g.first; f <= g.last; ++f) {
+            double* p = test.at(f, g.marker);
+            p[0] = p[1] = p[2] = 0.0;
+            test.state[test.sample(f, g.marker)] = SampleState::kMissing;
+          }
+        if (!RunCandidate(candidates[c], test, plan.copied, ctx.calibration, progress)) return;
+        TestFound& out = found[k];
+        out.whole.assign(plan.copied.size(), 0);
+        out.squared.resize(plan.copied.size());
+        for (std::size_t j = 0; j < plan.copied.size(); ++j) {
+          const Gap& g = plan.copied[j];
+          if (!FullyFilled(test, g)) continue;
+          out.whole[j] = 1;
+          for (std::size_t f = g.first; f <= g.last; ++f)
+            out.squared[j].push_back(
+                (comparators::Position(test, f, g.marker) - comparators::Position(trial, plan.lo + f, g.marker))
+                    .squaredNorm());
+        }
+      },
+      [&](double f, std::string_view stage) { return ctx.progress.Update(f, stage); });
+  if (!done || ctx.progress.cancelled()) return;
+  std::vector<std::vector<double>> squared(ng, std::vector<double>(nc, 0.0));
+  std::vector<std::vector<std::size_t>> samples(ng, std::vector<std::size_t>(nc, 0));
+  std::vector<std::vector<bool>> failed(ng, std::vector<bool>(nc, false));
+  for (std::size_t k = 0, t = 0; t < tests.size(); ++t)
     for (std::size_t c = 0; c < nc; ++c) {
-      if (touches_edge && !candidates[c].method->fills_edges) {
-        for (std::size_t i : of_gap) failed[i][c] = true;
+      const TestPlan& plan = plans[t];
+      if (!runs_on(t, c)) {
+        for (std::size_t i : plan.of_gap) failed[i][c] = true;
         continue;
       }
-      Trial test = knocked_out;
-      const double slot = (end - begin) / static_cast<double>(nc);
-      Progress sub = ctx.progress.Sub(begin + slot * static_cast<double>(c), begin + slot * static_cast<double>(c + 1));
-      if (!RunCandidate(candidates[c], test, copied, ctx.calibration, sub)) return;
-      for (std::size_t j = 0; j < copied.size(); ++j) {
-        const std::size_t i = of_gap[j];
+      while (jobs[k].test != t || jobs[k].candidate != c) ++k;
+      for (std::size_t j = 0; j < plan.copied.size(); ++j) {
+        const std::size_t i = plan.of_gap[j];
         if (failed[i][c]) continue;
-        if (!FullyFilled(test, copied[j])) {
+        if (!found[k].whole[j]) {
           failed[i][c] = true;
           continue;
         }
-        for (std::size_t f = copied[j].first; f <= copied[j].last; ++f) {
-          const Eigen::Vector3d e =
-              comparators::Position(test, f, copied[j].marker) - comparators::Position(truth, f, copied[j].marker);
-          squared[i][c] += e.squaredNorm() * mm * mm;
+        for (double e2 : found[k].squared[j]) {
+          squared[i][c] += e2 * mm * mm;
           ++samples[i][c];
         }
       }
     }
-  }
   std::vector<std::vector<double>> score(ng, std::vector<double>(nc, kUntested));  // RMSE in mm per candidate
   for (std::size_t i = 0; i < ng; ++i)
     for (std::size_t c = 0; c < nc; ++c)
@@ -515,37 +591,16 @@ void FillAuto(Trial& trial, MethodContext& ctx) {
     if (!any) rank[i] = pooled(i, false);
   }
 
-  // 4. Every candidate fills every gap once, from the input, and what it wrote passes Fill()'s guard on its own
-  //    (so that an implausible stretch of the best candidate goes to the next), but for σ's bound where only
-  //    loose partners are measured, which the guard applies to what auto writes (KeepPlausible: a candidate's
-  //    sample there still disagrees with the others). Each gap then takes, sample by sample, the best-ranked
-  //    candidate that filled the sample (ties: the listed order).
+  // 4. Every candidate has filled every gap once (step 3's jobs), from the input, and what it wrote has passed
+  //    Fill()'s guard on its own (so that an implausible stretch of the best candidate goes to the next), but for
+  //    σ's bound where only loose partners are measured, which the guard applies to what auto writes
+  //    (KeepPlausible: a candidate's sample there still disagrees with the others). Each gap then takes, sample by
+  //    sample, the best-ranked candidate that filled the sample (ties: the listed order).
   std::vector<std::vector<std::size_t>> order(ng);
   for (std::size_t i = 0; i < ng; ++i) {
     for (std::size_t c = 0; c < nc; ++c) order[i].push_back(c);
     std::stable_sort(order[i].begin(), order[i].end(),
                      [&](std::size_t a, std::size_t b) { return rank[i][a] < rank[i][b]; });
-  }
-  const Trial input = Crop(trial, 0, trial.frames - 1);  // without the source file, which methods never read
-  std::vector<std::size_t> fill_gaps;
-  std::vector<Gap> mine;
-  for (std::size_t i = 0; i < ng; ++i)
-    if (!skip[i]) {
-      fill_gaps.push_back(i);
-      mine.push_back(ctx.gaps[i]);
-    }
-  std::vector<Trial> filled(nc);
-  std::vector<std::vector<std::string>> reasons(nc);
-  std::vector<std::vector<std::vector<double>>> sigmas(nc);  // each candidate's σ per gap of `mine`
-  for (std::size_t c = 0; c < nc && !mine.empty(); ++c) {
-    if (!ctx.progress.Update(0.9 + 0.1 * static_cast<double>(c) / static_cast<double>(nc), "auto: filling")) return;
-    filled[c] = input;
-    Progress sub = ctx.progress.Sub(0.9 + 0.1 * static_cast<double>(c) / static_cast<double>(nc),
-                                    0.9 + 0.1 * static_cast<double>(c + 1) / static_cast<double>(nc));
-    if (!RunCandidate(candidates[c], filled[c], mine, ctx.calibration, sub, &reasons[c], &sigmas[c])) return;
-    std::vector<LeftCode> codes(input.state.size(), LeftCode::kNone);
-    KeepPlausible(input, candidates[c].options, mine, sigmas[c], filled[c], codes,
-                  /*sigma_where_partners_loose=*/false);
   }
   const double mm_per_unit = MillimetresPerUnit(trial.units);
   const std::size_t horizon = FramesIn(ctx.options.partnerless_horizon_s, trial.rate);

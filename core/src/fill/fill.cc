@@ -86,6 +86,23 @@ Progress Progress::Sub(double begin, double end) {
   return p;
 }
 
+bool RunJobsInOrder(const std::vector<double>& weights, const Job& job, const ProgressFn& progress) {
+  double total = 0.0, done = 0.0;
+  for (double w : weights) total += w;
+  bool stop = false;
+  for (std::size_t k = 0; k < weights.size() && !stop; ++k) {
+    job(k, [&](double fraction, std::string_view stage) {
+      if (stop) return false;
+      if (progress && !progress(total > 0.0 ? (done + weights[k] * std::clamp(fraction, 0.0, 1.0)) / total : 0.0,
+                                stage))
+        stop = true;
+      return !stop;
+    });
+    done += weights[k];
+  }
+  return !stop;
+}
+
 void CheckFillRequest(const Trial& input, const FillOptions& options, const Trial* calibration) {
   const auto errors = ValidateOptions(options);
   if (!errors.empty()) throw Error(ErrorKind::kInvalidOptions, Join(errors, "; "));
@@ -94,13 +111,13 @@ void CheckFillRequest(const Trial& input, const FillOptions& options, const Tria
 }
 
 FillResult Fill(const Trial& input, const FillOptions& options, const ProgressFn& progress_fn,
-                const Trial* calibration) {
+                const Trial* calibration, const JobRunner& jobs) {
   CheckFillRequest(input, options, calibration);
-  return GuardedFill(input, options, progress_fn, calibration, FindMethod(options.method)->run);
+  return GuardedFill(input, options, progress_fn, calibration, FindMethod(options.method)->run, jobs);
 }
 
 FillResult GuardedFill(const Trial& input, const FillOptions& options, const ProgressFn& progress_fn,
-                       const Trial* calibration, const FillMethod& run) {
+                       const Trial* calibration, const FillMethod& run, const JobRunner& jobs) {
   const double start = NowMs();
   FillResult result{input, {}};
   Trial& out = result.trial;
@@ -116,6 +133,7 @@ FillResult GuardedFill(const Trial& input, const FillOptions& options, const Pro
   Progress progress(progress_fn);
   MethodContext context{options,   calibration, gaps,         reasons,  stretches, chosen,
                         estimates, sigmas,      report.notes, progress};
+  if (jobs) context.jobs = jobs;
   if (!gaps.empty()) run(out, context);
   if (progress.cancelled()) {
     result.trial = input;

@@ -11,8 +11,9 @@ void CheckFillRequest(const Trial& trial, const FillOptions& options, const Tria
 
 // Runs `run` on a copy of `input` (when it has gaps) with Fill()'s context, then enforces Fill()'s guarantees and
 // builds its report: measured samples bit-identical, nothing non-finite written, max_gap_frames applied, one
-// report entry per gap, and on cancellation the input unchanged. CheckFillRequest must have passed.
+// report entry per gap, and on cancellation the input unchanged. CheckFillRequest must have passed. `jobs` goes
+// to the method's context (empty: RunJobsInOrder).
 FillResult GuardedFill(const Trial& input, const FillOptions& options, const ProgressFn& progress,
-                       const Trial* calibration, const FillMethod& run);
+                       const Trial* calibration, const FillMethod& run, const JobRunner& jobs = {});
 
 }  // namespace gapfill
