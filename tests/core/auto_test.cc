@@ -372,15 +372,7 @@ TEST(AutoFill, GivesTheSameBitsWhateverOrderItsJobsRunIn) {
   const FillResult reversed = Fill(t, o, {}, nullptr, last_first);
   ASSERT_GT(runs.size(), 3u);  // the candidates' fills of the input and of the test trials
   EXPECT_TRUE(std::all_of(runs.begin(), runs.end(), [](int n) { return n == 1; }));
-  testing::ExpectSameFill(reversed, in_order);
-  ASSERT_EQ(reversed.report.gaps.size(), in_order.report.gaps.size());
-  for (std::size_t i = 0; i < in_order.report.gaps.size(); ++i) {
-    const GapReport &a = in_order.report.gaps[i], &b = reversed.report.gaps[i];
-    EXPECT_EQ(std::memcmp(&a.estimated_error_mm, &b.estimated_error_mm, sizeof(double)), 0) << "gap " << i;
-    ASSERT_EQ(a.sigma_mm.size(), b.sigma_mm.size()) << "gap " << i;
-    EXPECT_EQ(std::memcmp(a.sigma_mm.data(), b.sigma_mm.data(), a.sigma_mm.size() * sizeof(double)), 0)
-        << "gap " << i;
-  }
+  testing::ExpectSameFill(reversed, in_order);  // the expected errors and σ too, bit for bit
 }
 
 TEST(RunJobsInOrder, RunsEachJobOnceInOrderWithRisingProgressAndStopsWhenCancelled) {

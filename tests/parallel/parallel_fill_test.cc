@@ -70,15 +70,7 @@ TEST(ParallelFill, AutoEqualsFillBitForBit) {
   const FillResult whole = Fill(t, o);
   for (unsigned threads : {2u, 3u}) {
     SCOPED_TRACE("threads " + std::to_string(threads));
-    const FillResult r = ParallelFill(t, o, threads);
-    ExpectSameFill(r, whole);
-    for (std::size_t i = 0; i < whole.report.gaps.size(); ++i) {
-      const GapReport &a = whole.report.gaps[i], &b = r.report.gaps[i];
-      EXPECT_EQ(std::memcmp(&a.estimated_error_mm, &b.estimated_error_mm, sizeof(double)), 0) << "gap " << i;
-      ASSERT_EQ(a.sigma_mm.size(), b.sigma_mm.size()) << "gap " << i;
-      EXPECT_EQ(std::memcmp(a.sigma_mm.data(), b.sigma_mm.data(), a.sigma_mm.size() * sizeof(double)), 0)
-          << "gap " << i;
-    }
+    ExpectSameFill(ParallelFill(t, o, threads), whole);
   }
 }
 
@@ -88,16 +80,6 @@ TEST(ParallelFill, AutoEqualsFillBitForBitOnARecordingWithNaturalGaps) {
   FillOptions o;
   o.method = "auto";
   ExpectSameFill(ParallelFill(t, o, 2), Fill(t, o));
-}
-
-TEST(ParallelFill, CancellingAutoReturnsTheInputUnchanged) {
-  const Trial t = GappedBody();
-  FillOptions o;
-  o.method = "auto";
-  const FillResult r = ParallelFill(t, o, 2, [](double, std::string_view) { return false; });
-  EXPECT_TRUE(r.report.cancelled);
-  EXPECT_EQ(std::memcmp(r.trial.xyz.data(), t.xyz.data(), t.xyz.size() * sizeof(double)), 0);
-  EXPECT_TRUE(r.trial.state == t.state);
 }
 
 TEST(RunJobsOnThreads, RunsEachJobOnceHeaviestFirstAndRethrowsAJobsException) {
@@ -157,10 +139,15 @@ TEST(RunJobsOnThreads, ProgressIsSerialisedRisesToTheEndAndItsFalseStopsTheJobs)
 
 TEST(ParallelFill, CancellingReturnsTheInputUnchanged) {
   const Trial t = GappedBody();
-  const FillResult r = ParallelFill(t, FillOptions{}, 2, [](double, std::string_view) { return false; });
-  EXPECT_TRUE(r.report.cancelled);
-  EXPECT_EQ(std::memcmp(r.trial.xyz.data(), t.xyz.data(), t.xyz.size() * sizeof(double)), 0);
-  EXPECT_TRUE(r.trial.state == t.state);
+  for (const char* method : {"gomes2021", "auto"}) {
+    SCOPED_TRACE(method);
+    FillOptions o;
+    o.method = method;
+    const FillResult r = ParallelFill(t, o, 2, [](double, std::string_view) { return false; });
+    EXPECT_TRUE(r.report.cancelled);
+    EXPECT_EQ(std::memcmp(r.trial.xyz.data(), t.xyz.data(), t.xyz.size() * sizeof(double)), 0);
+    EXPECT_TRUE(r.trial.state == t.state);
+  }
 }
 
 TEST(ParallelFill, ProgressRisesToTheEnd) {

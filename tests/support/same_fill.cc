@@ -41,6 +41,14 @@ void ExpectSameFill(const FillResult& other, const FillResult& whole) {
     EXPECT_EQ(a.gaps[i].filled_samples, b.gaps[i].filled_samples);
     EXPECT_EQ(a.gaps[i].reason, b.gaps[i].reason);
     EXPECT_EQ(a.gaps[i].method, b.gaps[i].method);
+    EXPECT_EQ(std::memcmp(&a.gaps[i].estimated_error_mm, &b.gaps[i].estimated_error_mm, sizeof(double)), 0)
+        << "gap " << i << ": estimated error " << a.gaps[i].estimated_error_mm << " vs "
+        << b.gaps[i].estimated_error_mm;
+    ASSERT_EQ(a.gaps[i].sigma_mm.size(), b.gaps[i].sigma_mm.size()) << "gap " << i;
+    EXPECT_EQ(std::memcmp(a.gaps[i].sigma_mm.data(), b.gaps[i].sigma_mm.data(),
+                          a.gaps[i].sigma_mm.size() * sizeof(double)),
+              0)
+        << "gap " << i << ": σ differs";
   }
 }
 

@@ -12,7 +12,7 @@ namespace gapfill::testing {
 void ExpectIdenticalTrials(const Trial& expected, const Trial& actual);
 
 // `other` is `whole` bit for bit: the trial (ExpectIdenticalTrials), and the report's method, counts,
-// cancellation, notes and every gap's status, filled samples, reason and method.
+// cancellation, notes and every gap's status, filled samples, reason, method, estimated error and σ (bits).
 void ExpectSameFill(const FillResult& other, const FillResult& whole);
 
 }  // namespace gapfill::testing
