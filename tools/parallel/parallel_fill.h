@@ -1,7 +1,7 @@
 // Fill() on several threads of this machine: gomes2021's split (split_fill.h: the two passes and the parts of
 // each) run as jobs on std::thread and fused, and auto's candidate fills run as jobs (fill.h, JobRunner), bit for
-// bit what Fill() returns. Native only: the WASM build has no
-// threads (the page runs the same split in workers, wasm/split_fill.js), so this lives in tools/, not in core.
+// bit what Fill() returns. Native only: the WASM build has no threads (the page runs the same split in workers,
+// wasm/split_fill.js), so this lives in tools/, not in core.
 #pragma once
 
 #include <cstddef>
@@ -41,9 +41,9 @@ JobRunner ThreadedJobRunner(unsigned threads);
 // One thread: Fill() itself, on this thread. Methods other than gomes2021: Fill() with ThreadedJobRunner(threads),
 // which runs the method's independent pieces at once (auto's candidate fills; the other methods have none).
 // gomes2021 with fewer than two jobs: Fill() itself. Otherwise the jobs of SplitJobs(split, 4 · threads) go to
-// RunJobsOnThreads, then are fused (FuseFillPasses). Progress is called on the calling thread's behalf from whichever thread
-// advanced (serialised, never two at once); returning false stops every thread after its current frame and
-// gives Fill()'s cancelled result (the input unchanged). report.seconds is the wall time of the whole call.
+// RunJobsOnThreads, then are fused (FuseFillPasses). Progress is called on the calling thread's behalf from
+// whichever thread advanced (serialised, never two at once); returning false stops every thread after its current
+// frame and gives Fill()'s cancelled result (the input unchanged). report.seconds is the wall time of the whole call.
 // Throws what Fill() throws.
 FillResult ParallelFill(const Trial& trial, const FillOptions& options, unsigned threads,
                         const ProgressFn& progress = {}, const Trial* calibration = nullptr);
