@@ -221,15 +221,16 @@ TEST(KeepPlausible, ASideTheTrialMeasuredTheMarkerOnIsNoMirrorImage) {
 }
 
 // A method standing in for one that estimates its error: it writes the true position of every missing sample
-// with the σ it is given, so that only the σ decides what the guard keeps.
-FillMethod TruthWithSigma(const Trial& truth, double sigma_mm) {
-  return [&truth, sigma_mm](Trial& out, MethodContext& ctx) {
+// (moved by dy along y) with the σ it is given, so that only the σ (and the move) decides what the guard keeps.
+FillMethod TruthWithSigma(const Trial& truth, double sigma_mm, double dy = 0.0) {
+  return [&truth, sigma_mm, dy](Trial& out, MethodContext& ctx) {
     for (std::size_t i = 0; i < ctx.gaps.size(); ++i) {
       const Gap& g = ctx.gaps[i];
       for (std::size_t f = g.first; f <= g.last; ++f) {
         const double* q = truth.at(f, g.marker);
         double* p = out.at(f, g.marker);
         for (int k = 0; k < 3; ++k) p[k] = q[k];
+        p[1] += dy;
         out.state[out.sample(f, g.marker)] = SampleState::kFilled;
       }
       ctx.sigma_mm[i].assign(g.length(), sigma_mm);
@@ -308,6 +309,33 @@ TEST(GuardedFill, LeavesSamplesWhoseOwnSigmaPutsTwoSigmaBeyondTheMarginWhereNoPa
   Remove(checked, kX, kGapFirst, kGapLast);
   EXPECT_EQ(GuardedFill(checked, FillOptions{}, {}, nullptr, TruthWithSigma(with_a, 250.0)).report.samples_filled,
             gap);
+}
+
+TEST(GuardedFill, LeavesASampleWhoseCheckedSigmaIsTooLargeWhereOnePartnerIsFarOutsideItsRange) {
+  // Every partner of X is measured, A (50 mm away, tolerance 10 mm: allowed 40-60 mm) among them, so rule 6's σ
+  // bound does not apply. X moved 55 mm along y is 74 mm from A: beyond A's range by more than twice the tolerance
+  // (70 mm), not by three (80 mm, the gross rule), and the five partners about 1 m away pass it (a majority).
+  // The measured volume: x -1000 to 2000, y ±1000, z -800 to 1000 mm: diagonal 4.03 m, σ's bound 202 mm. Frame
+  // 500 lies 101 frames from either anchor, where the speed rule allows 200 mm.
+  const Trial truth = Body();
+  Trial input = truth;
+  Remove(input, kX, kGapFirst, kGapLast);
+  FillOptions rigid;
+  rigid.method = "rigid";  // a σ checked on the trial's data
+  auto written = [&](const FillOptions& o, double sigma, double dy) {
+    const FillResult r = GuardedFill(input, o, {}, nullptr, TruthWithSigma(truth, sigma, dy));
+    return r.trial.state_at(500, kX) == SampleState::kFilled;
+  };
+  // The method says 2σ may exceed the margin, and A says the sample is off: it goes, and the report says why.
+  EXPECT_FALSE(written(rigid, 250.0, 55.0));
+  const GapReport left = GuardedFill(input, rigid, {}, nullptr, TruthWithSigma(truth, 250.0, 55.0)).report.gaps[0];
+  EXPECT_NE(left.reason.find("its distance to one of the marker's steadiest partners leaves the range the trial "
+                             "measured by more than twice the tolerance"),
+            std::string::npos)
+      << left.reason;
+  EXPECT_TRUE(written(rigid, 150.0, 55.0));        // the method vouches for it
+  EXPECT_TRUE(written(rigid, 250.0, 40.0));        // 64 mm from A: within twice the tolerance
+  EXPECT_TRUE(written(FillOptions{}, 250.0, 55.0));  // gomes2021's σ: a solver's variance
 }
 
 TEST(GuardedFill, LeavesAShortStretchBetweenSamplesItLeftAsImplausible) {

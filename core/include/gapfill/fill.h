@@ -181,6 +181,9 @@ struct MethodInfo {
   std::string description;  // one line for --help and the page
   FillMethod run;
   bool fills_edges = false; // can it fill gaps touching the first or last frame?
+  // Is its σ (GapReport::sigma_mm) measured against the trial's own data (its model checked where the truth is
+  // known), rather than a solver's variance? The guard then lets one partner's distance confirm it (rule 6).
+  bool sigma_checked = false;
 };
 
 // Every built-in method, in a fixed order (the list lives in src/fill/registry.cc; the core has no mutable

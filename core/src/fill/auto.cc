@@ -760,7 +760,7 @@ MethodInfo AutoMethod() {
   return {"auto",
           "per gap, the candidate (auto_methods) with the lowest error on "
           "knock-outs of the same shape in this trial",
-          FillAuto, true};
+          FillAuto, true, true};
 }
 
 }  // namespace gapfill

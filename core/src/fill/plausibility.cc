@@ -39,6 +39,10 @@ constexpr double kRelativeTolerance = 0.2;
 // tolerances: no joint bends that far beyond what the trial showed, and a majority of looser partners cannot
 // outvote it.
 constexpr double kGrossTolerances = 3.0;
+// Where a method whose σ is checked on the trial's data (MethodInfo::sigma_checked) puts 2σ beyond the volume's
+// margin, one measured partner whose distance leaves the measured range by more than this many tolerances
+// condemns the sample: the method says it may be that far off, and a partner says it is (rule 6).
+constexpr double kWitnessTolerances = 2.0;
 // A marker's orientation against three of its partners: the signed volume of the tetrahedron they span over the
 // product of its three edges from the marker, in [−1, 1] (0 in the partners' plane, ±1 with the edges at right
 // angles). Three partners oriented one way in every frame the trial measured them with the marker, by more than
@@ -312,6 +316,10 @@ std::string LeftCodeText(LeftCode code, const FillOptions& o) {
     case LeftCode::kPartnerDistance:
       return "implausible estimate: its distances to the marker's steadiest partners leave the range the trial "
              "measured";
+    case LeftCode::kSigmaAndPartner:
+      return "implausible estimate: the method's own error estimate is too large (2σ exceeds 10 % of the diagonal "
+             "of the trial's measured volume) and its distance to one of the marker's steadiest partners leaves the "
+             "range the trial measured by more than twice the tolerance";
     case LeftCode::kMirrored:
       return "implausible estimate: it lies on the other side of the marker's steadiest partners from every frame "
              "the trial measured them together, a mirror image no movement produces";
@@ -376,6 +384,8 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
   const double margin = kVolumeMargin * diagonal;
   const double mirror_reach = kMirrorShare * diagonal;
   const double sigma_limit_mm = SigmaLimit(lo, hi, input);
+  const MethodInfo* method = FindMethod(options.method);
+  const bool sigma_checked = method && method->sigma_checked;
   // A marker's own fastest step can miss the fastest moments of the trial when its gaps cover them, so the bound
   // is at least the median over the markers of their fastest steps.
   std::vector<double> steps;
@@ -413,7 +423,8 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
   auto judged = [&](std::size_t f, std::size_t m) {  // left by a rule that read the estimate (not a drop-out)
     switch (codes[out.sample(f, m)]) {
       case LeftCode::kNonFinite: case LeftCode::kOutsideVolume: case LeftCode::kSigma: case LeftCode::kSigmaLoose:
-      case LeftCode::kPartnerDistance: case LeftCode::kMirrored: case LeftCode::kNoPartner:
+      case LeftCode::kPartnerDistance: case LeftCode::kSigmaAndPartner: case LeftCode::kMirrored:
+      case LeftCode::kNoPartner:
       case LeftCode::kNoPartnerKnown: case LeftCode::kSpeed: case LeftCode::kJump:
         return true;
       default:
@@ -447,15 +458,16 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
         continue;
       }
       std::size_t checked = 0, outside = 0, close = 0;
-      bool gross = false;
+      bool gross = false, witness = false;
       for (const Partner& q : partners) {
         if (!Present(input, f, q.marker)) continue;
         ++checked;
         close += ChecksClosely(q, diagonal);
         const double d = (p - At(input, f, q.marker)).norm();
         outside += d < q.lo || d > q.hi;
-        const double wide = (kGrossTolerances - 1.0) * q.tol;
+        const double wide = (kGrossTolerances - 1.0) * q.tol, beyond = (kWitnessTolerances - 1.0) * q.tol;
         gross = gross || d < q.lo - wide || d > q.hi + wide;
+        witness = witness || d < q.lo - beyond || d > q.hi + beyond;
       }
       // Fewer than kPinningPartners measured leave a sphere or a circle of positions that passes their distances;
       // partners whose allowed ranges are all wider than the σ bound confine it to within that bound in no
@@ -464,6 +476,10 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
       const double sigma = sigmas ? (*sigmas)[f - g.first] : std::numeric_limits<double>::quiet_NaN();
       if ((checked < kPinningPartners || (close == 0 && sigma_where_partners_loose)) && sigma > sigma_limit_mm) {
         Remove(out, f, m, checked < kPinningPartners ? LeftCode::kSigma : LeftCode::kSigmaLoose, codes);
+        continue;
+      }
+      if (sigma_checked && witness && sigma > sigma_limit_mm) {
+        Remove(out, f, m, LeftCode::kSigmaAndPartner, codes);
         continue;
       }
       // The oriented triples measured in its frame: more than half of them on their other side is a mirror image,

@@ -49,6 +49,7 @@ enum class LeftCode : std::uint8_t {
   kSigma,            // too few partners to check it, and the method's own σ puts 2σ beyond the volume's margin
   kSigmaLoose,       // partners measured, none with a range narrower than σ's bound, and σ beyond that bound
   kPartnerDistance,
+  kSigmaAndPartner,  // σ beyond that bound, and a partner's distance beyond its range by twice its tolerance
   kMirrored,         // on the other side of most of its oriented partner triples (a mirror image)
   kNoPartner,        // none of the steadiest partners is measured there, beyond the extrapolation horizon
   kNoPartnerKnown,   // the marker has no partner (too few frames measured with any other), beyond the horizon

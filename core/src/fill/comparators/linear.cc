@@ -45,7 +45,7 @@ void FillLinear(Trial& trial, MethodContext& ctx) {
 
 MethodInfo LinearMethod() {
   return {"linear", "straight line between the samples either side of each gap (no start/end gaps)", FillLinear,
-          false};
+          false, true};
 }
 
 }  // namespace gapfill

@@ -69,7 +69,7 @@ MethodInfo PatternMethod() {
   return {"pattern",
           "the steadiest-distance donor marker's displacement, blended to meet both ends (Nexus Pattern Fill; no "
           "start/end gaps)",
-          FillPattern, false};
+          FillPattern, false, true};
 }
 
 }  // namespace gapfill

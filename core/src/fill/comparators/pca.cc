@@ -303,7 +303,7 @@ MethodInfo PcaMethod() {
   return {"pca",
           "low-rank reconstruction from marker intercorrelations over the whole trial (Gløersen & Federolf 2016, "
           "strategy R2)",
-          FillPca, true};
+          FillPca, true, true};
 }
 
 }  // namespace gapfill

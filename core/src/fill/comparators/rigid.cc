@@ -235,7 +235,7 @@ MethodInfo RigidMethod() {
   return {"rigid",
           "rigid motion (Kabsch) of the rigid_donors steadiest-distance markers from the nearest complete frame on "
           "each side, blended across the gap (Nexus Rigid Body Fill; start/end gaps from one side)",
-          FillRigid, true};
+          FillRigid, true, true};
 }
 
 }  // namespace gapfill

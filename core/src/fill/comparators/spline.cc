@@ -130,7 +130,7 @@ MethodInfo SplineMethod() {
   return {"spline",
           "natural cubic spline through the marker's valid samples within 10 frames of each gap (Nexus Spline Fill;"
           " no start/end gaps)",
-          FillSpline, false};
+          FillSpline, false, true};
 }
 
 }  // namespace gapfill
