@@ -9,7 +9,9 @@
 //    of positions then passes their distances), or none of those measured has an allowed distance range at most
 //    5 % of that diagonal wide (their distances then confine it to within that in no direction), and the method
 //    estimated its error (σ, GapReport::sigma_mm), 2σ stays within that same 10 % of the diagonal: a sample whose
-//    method says it may be that far off, with nothing measured to check it closely, is left, not written;
+//    method says it may be that far off, with nothing measured to check it closely, is left, not written; and
+//    where the method's σ is checked on the trial's data (MethodInfo::sigma_checked) and 2σ exceeds that margin,
+//    no measured partner's distance leaves its measured range by more than twice the tolerance below;
 //  - one of the marker's steadiest partners is measured in its frame, or it is at most partnerless_horizon_s
 //    from the marker's own measured samples (nothing else then ties it to the body);
 //  - its distances to the marker's steadiest partners that are measured in its frame stay within the range the
