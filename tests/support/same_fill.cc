@@ -45,10 +45,11 @@ void ExpectSameFill(const FillResult& other, const FillResult& whole) {
         << "gap " << i << ": estimated error " << a.gaps[i].estimated_error_mm << " vs "
         << b.gaps[i].estimated_error_mm;
     ASSERT_EQ(a.gaps[i].sigma_mm.size(), b.gaps[i].sigma_mm.size()) << "gap " << i;
-    EXPECT_EQ(std::memcmp(a.gaps[i].sigma_mm.data(), b.gaps[i].sigma_mm.data(),
-                          a.gaps[i].sigma_mm.size() * sizeof(double)),
-              0)
-        << "gap " << i << ": σ differs";
+    if (!a.gaps[i].sigma_mm.empty())  // memcmp takes no null pointer, which an empty vector's data() may be
+      EXPECT_EQ(std::memcmp(a.gaps[i].sigma_mm.data(), b.gaps[i].sigma_mm.data(),
+                            a.gaps[i].sigma_mm.size() * sizeof(double)),
+                0)
+          << "gap " << i << ": σ differs";
   }
 }
 
