@@ -464,10 +464,14 @@ void KeepPlausible(const Trial& input, const FillOptions& options, const std::ve
         ++checked;
         close += ChecksClosely(q, diagonal);
         const double d = (p - At(input, f, q.marker)).norm();
-        outside += d < q.lo || d > q.hi;
-        const double wide = (kGrossTolerances - 1.0) * q.tol, beyond = (kWitnessTolerances - 1.0) * q.tol;
-        gross = gross || d < q.lo - wide || d > q.hi + wide;
-        witness = witness || d < q.lo - beyond || d > q.hi + beyond;
+        // Whether d leaves the measured range by more than `tolerances` tolerances ([lo, hi] holds one).
+        auto leaves = [&](double tolerances) {
+          const double extra = (tolerances - 1.0) * q.tol;
+          return d < q.lo - extra || d > q.hi + extra;
+        };
+        outside += leaves(1.0);
+        gross = gross || leaves(kGrossTolerances);
+        witness = witness || leaves(kWitnessTolerances);
       }
       // Fewer than kPinningPartners measured leave a sphere or a circle of positions that passes their distances;
       // partners whose allowed ranges are all wider than the σ bound confine it to within that bound in no
